@@ -1,0 +1,28 @@
+# The two set-up commands of the README: `make demo` and `make test`.
+# Each creates its own virtual environment on first use.
+PYTHON ?= python3
+VENV ?= .venv
+BIN = $(VENV)/bin
+
+.PHONY: demo test test-slow bench lint clean
+
+$(BIN)/.installed: setup.cfg pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $@
+
+demo: $(BIN)/.installed  ## baseline simulation of the reference machine and its load-sharing table
+	$(BIN)/fgmbs run models/fgdpsts.toml --out results/fgdpsts
+
+test: $(BIN)/.installed  ## the default test suite (physics checks, a few minutes)
+	$(BIN)/python -m pytest
+
+test-slow: $(BIN)/.installed  ## long checks behind the `slow` marker
+	$(BIN)/python -m pytest -m slow
+
+bench: $(BIN)/.installed  ## speed of the baseline model against the scipy reference
+	$(BIN)/python scripts/bench.py
+
+clean:
+	rm -rf $(VENV) results .pytest_cache

@@ -1,0 +1,203 @@
+"""The only code that creates Exudyn items: a `Transmission` becomes an Exudyn
+system of rigid bodies and connectors with compiled (symbolic) force laws.
+
+Each gear is an Exudyn 2D rigid body whose three coordinates are the gear's
+lateral coordinates (a, b) and its rotation phi (positive in its nominal
+sense of rotation); each rotor is a 1D mass. A mesh is a Cartesian
+spring-damper between one marker on each gear, placed on the line through
+the body origin at distance `lever` along the in-plane normal of the line of
+action: the marker then moves along the line of action by
+w . (a, b) + lever sin(phi), the lumped mesh kinematics of spec section 3 up to
+a cubic term in phi, and Exudyn's marker Jacobian turns the mesh force into the
+lateral forces and the torque lever * F."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import exudyn as exu
+import numpy as np
+from exudyn.itemInterface import (
+    LoadCoordinate,
+    MarkerBodyPosition,
+    MarkerNodeCoordinate,
+    Node1D,
+    NodePointGround,
+    NodeRigidBody2D,
+    ObjectConnectorCartesianSpringDamper,
+    ObjectConnectorCoordinateSpringDamper,
+    ObjectGround,
+    ObjectMass1D,
+    ObjectRigidBody2D,
+    SensorNode,
+)
+from exudyn.utilities import CreateSymbolicUserFunction
+
+from fgmbs.physics import force_laws
+from fgmbs.physics.assembly import Assembly
+
+esym = exu.symbolic
+
+
+class SymbolicOps:
+    """Exudyn symbolic backend of the force laws in fgmbs.physics.force_laws."""
+
+    minimum = staticmethod(esym.min)
+    maximum = staticmethod(esym.max)
+    tanh = staticmethod(esym.tanh)
+    sqrt = staticmethod(esym.sqrt)
+    sin = staticmethod(esym.sin)
+    cos = staticmethod(esym.cos)
+
+    @staticmethod
+    def where(condition, a, b):
+        return esym.IfThenElse(condition, SymbolicOps.const(a), SymbolicOps.const(b))
+
+    @staticmethod
+    def const(x):
+        return x if isinstance(x, esym.Real) else esym.Real(float(x))
+
+
+def symbolic_periodic_curve(values: np.ndarray, cycles):
+    """Piecewise-linear periodic lookup of equally spaced samples at mesh
+    position `cycles` (symbolic): a balanced IfThenElse tree, so that only
+    log2(n) comparisons are evaluated per call. Same curve as
+    fgmbs.physics.stiffness_curve.periodic_interp."""
+    n = len(values)
+    if n == 1:
+        return esym.Real(float(values[0]))
+    s = esym.mod(cycles, 1.0) * float(n)
+
+    def segment(lo, hi):
+        if hi - lo == 1:
+            v0, v1 = float(values[lo]), float(values[(lo + 1) % n])
+            return v0 + (v1 - v0) * (s - float(lo))
+        mid = (lo + hi) // 2
+        return esym.IfThenElse(s < float(mid), segment(lo, mid), segment(mid, hi))
+
+    return segment(0, n)
+
+
+def _mesh_law(asm: Assembly, name: str):
+    """Symbolic user function of one mesh connector (a factory closure:
+    CreateSymbolicUserFunction checks the argument count)."""
+    mesh, kin = asm.transmission.meshes[name], asm.kin.meshes[name]
+    w = kin.plane_direction
+    cos_beta, err = kin.cos_beta, asm.mesh_error[name]
+    values, frequency, phase = mesh.stiffness.values, kin.mesh_frequency, mesh.stiffness_phase
+
+    def law(mbs, t, itemIndex, u, v, k, d, offset):
+        x = -cos_beta * (w[0] * u[0] + w[1] * u[1]) + err.value(t, SymbolicOps)
+        x_dot = -cos_beta * (w[0] * v[0] + w[1] * v[1]) + err.rate(t, SymbolicOps)
+        stiffness = symbolic_periodic_curve(values, frequency * t + phase)
+        force = force_laws.mesh_force(x, x_dot, stiffness, mesh.damping, mesh.backlash, SymbolicOps)
+        # force on the driven marker (marker 1) is -returned = +F cos(beta) w
+        return (-cos_beta * force) * esym.Vector([float(w[0]), float(w[1]), 0.0])
+
+    return law
+
+
+def _bearing_law(k: float, c: float, clearance: float):
+    def law(mbs, t, itemIndex, u, v, stiffness, damping, offset):
+        return force_laws.bearing_force(u, v, k, c, clearance, SymbolicOps)
+
+    return law
+
+
+def _spline_law(params: tuple):
+    def law(mbs, t, itemIndex, u, v, k, d, offset):
+        fx, fy = force_laws.spline_force(u[0], u[1], v[0], v[1], params, SymbolicOps)
+        return [-fx, -fy, esym.Real(0.0)]  # the connector applies -returned force to the pinion (marker 1)
+
+    return law
+
+
+@dataclass
+class ExudynModel:
+    """An assembled Exudyn system and the handles the solver needs."""
+
+    system_container: exu.SystemContainer
+    mbs: exu.MainSystem
+    assembly: Assembly
+    coordinate_sensors: dict[str, int]  # body -> sensor of its node coordinates
+    velocity_sensors: dict[str, int]  # body -> sensor of its node velocities
+    node: dict[str, int]
+    user_functions: list = field(default_factory=list)  # kept alive for Exudyn
+
+
+def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray) -> ExudynModel:
+    """Create the Exudyn system of a transmission with initial coordinates q0
+    and velocities v0 (both in Assembly order)."""
+    t = asm.transmission
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    keep = []
+    ground = mbs.AddObject(ObjectGround())
+    ground_node = mbs.AddNode(NodePointGround())
+    ground_coordinate = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
+    ground_point = mbs.AddMarker(MarkerBodyPosition(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
+
+    node, body, rotation_marker = {}, {}, {}
+    for g in t.gears.values():
+        i = asm.start[g.name]
+        node[g.name] = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0],
+                                                   initialCoordinates=list(q0[i:i + 3]),
+                                                   initialVelocities=list(v0[i:i + 3])))
+        body[g.name] = mbs.AddObject(ObjectRigidBody2D(nodeNumber=node[g.name], mass=g.mass, inertia=g.inertia))
+        rotation_marker[g.name] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[g.name], coordinate=2))
+    for r in t.rotors.values():
+        i = asm.start[r.name]
+        node[r.name] = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[float(q0[i])],
+                                           initialVelocities=[float(v0[i])]))
+        mbs.AddObject(ObjectMass1D(nodeNumber=node[r.name], mass=r.inertia))
+        rotation_marker[r.name] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[r.name], coordinate=0))
+
+    for name, kin in asm.kin.meshes.items():
+        w = kin.plane_direction
+        normal = np.array([w[1], -w[0], 0.0])  # in-plane normal: w . (e_z x normal) = 1
+        p0, p1 = kin.lever_driver * normal, kin.lever_driven * normal
+        m0 = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body[kin.driver], localPosition=list(p0)))
+        m1 = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body[kin.driven], localPosition=list(p1)))
+        connector = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+            name=f"mesh {name}", markerNumbers=[m0, m1], stiffness=[0.0] * 3, damping=[0.0] * 3,
+            offset=list(p1 - p0)))
+        _attach(mbs, connector, _mesh_law(asm, name), "ObjectConnectorCartesianSpringDamper", keep)
+
+    for b in t.bearings:
+        for j in range(2):
+            marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[b.gear], coordinate=j))
+            connector = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+                markerNumbers=[ground_coordinate, marker], stiffness=b.stiffness[j], damping=b.damping[j]))
+            if b.clearance > 0:  # without clearance the built-in linear law is the same law, compiled
+                _attach(mbs, connector, _bearing_law(b.stiffness[j], b.damping[j], b.clearance),
+                        "ObjectConnectorCoordinateSpringDamper", keep)
+
+    for s in t.splines:
+        marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body[s.gear], localPosition=[0.0, 0.0, 0.0]))
+        connector = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+            name=f"spline {s.gear}", markerNumbers=[ground_point, marker], stiffness=[0.0] * 3, damping=[0.0] * 3))
+        _attach(mbs, connector, _spline_law(asm.spline_params[s.gear]), "ObjectConnectorCartesianSpringDamper", keep)
+
+    for s in t.shafts:
+        mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+            name=f"shaft {s.name}", markerNumbers=[rotation_marker[s.a], rotation_marker[s.b]],
+            stiffness=s.stiffness, damping=s.damping))
+
+    mbs.AddLoad(LoadCoordinate(markerNumber=rotation_marker[t.operating.input_body], load=t.operating.input_torque))
+    mbs.AddLoad(LoadCoordinate(markerNumber=rotation_marker[t.operating.output_body], load=-asm.kin.output_torque))
+
+    coordinates, velocities = {}, {}
+    for name, n in node.items():
+        coordinates[name] = mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, writeToFile=False,
+                                                     outputVariableType=exu.OutputVariableType.Coordinates))
+        velocities[name] = mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, writeToFile=False,
+                                                    outputVariableType=exu.OutputVariableType.Coordinates_t))
+    mbs.Assemble()
+    return ExudynModel(sc, mbs, asm, coordinates, velocities, node, keep)
+
+
+def _attach(mbs, item, law, type_name: str, keep: list) -> None:
+    """Compile a force law into a symbolic user function and give it to a connector."""
+    symbolic = CreateSymbolicUserFunction(mbs, law, "springForceUserFunction", itemTypeName=type_name)
+    keep.append(symbolic)
+    mbs.SetObjectParameter(item, "springForceUserFunction", symbolic)

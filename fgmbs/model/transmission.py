@@ -1,0 +1,179 @@
+"""The transmission as plain, validated data in SI units.
+
+Nothing here knows TOML or Exudyn: the loader fills these classes, the physics
+functions and the Exudyn builder read them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+class ModelError(ValueError):
+    """A model file or a model value that cannot be simulated; the message is a
+    sentence naming the file, the key and what is expected."""
+
+
+AXES = {"x": np.array([1.0, 0.0, 0.0]), "y": np.array([0.0, 1.0, 0.0]), "z": np.array([0.0, 0.0, 1.0])}
+
+
+@dataclass(frozen=True)
+class Gear:
+    """A gear body with two lateral translations and one rotation."""
+
+    name: str
+    kind: str  # "spur", "helical" or "face"
+    teeth: int
+    module: float  # normal module [m]
+    face_width: float  # [m]
+    pressure_angle: float  # normal pressure angle [rad]
+    helix_angle: float  # [rad]
+    mass: float  # [kg]
+    inertia: float  # polar moment of inertia about the gear axis [kg m^2]
+    centre: np.ndarray  # world position of the gear centre (face gear: on its axis, in its pitch plane) [m]
+    axis: np.ndarray  # unit vector along the gear axis (sign free)
+    lateral_dofs: tuple[str, str]  # world axes of the two lateral coordinates
+    eccentricity: float = 0.0  # [m]
+    eccentricity_phase: float = 0.0  # [rad]
+    installation: float = 0.0  # [m]
+    installation_phase: float = 0.0  # [rad]
+
+    @property
+    def pitch_radius(self) -> float:
+        """Transverse pitch radius m_n z / (2 cos beta) [m]; for a face gear the
+        radius of its pitch circle m z / 2, used for torque-force conversion."""
+        return self.module * self.teeth / (2.0 * np.cos(self.helix_angle))
+
+    @property
+    def lateral_axes(self) -> np.ndarray:
+        """(2, 3) world unit vectors of the lateral coordinates."""
+        return np.array([AXES[a] for a in self.lateral_dofs])
+
+
+@dataclass(frozen=True)
+class Rotor:
+    """A purely torsional inertia (prime mover, load)."""
+
+    name: str
+    inertia: float  # [kg m^2]
+
+
+@dataclass(frozen=True)
+class StiffnessCurve:
+    """Mesh stiffness over one mesh cycle, sampled at equally spaced positions
+    (the last sample is followed by the first)."""
+
+    values: np.ndarray  # [N/m]
+    source: str  # how the curve was obtained (for reports)
+
+    @property
+    def mean(self) -> float:
+        """Cycle mean of the piecewise-linear periodic curve [N/m]."""
+        return float(np.mean(self.values))
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """A gear pair; the driver is upstream in the power flow."""
+
+    name: str
+    driver: str
+    driven: str
+    backlash: float  # half backlash b along the tooth normal [m]
+    stiffness: StiffnessCurve
+    damping: float  # [N s/m]
+    stiffness_phase: float = 0.0  # shift of the stiffness curve [mesh cycles]
+
+
+@dataclass(frozen=True)
+class Bearing:
+    """Lateral support of a gear to ground, per lateral coordinate, with radial clearance."""
+
+    gear: str
+    stiffness: tuple[float, float]  # [N/m]
+    damping: tuple[float, float]  # [N s/m]
+    clearance: float  # [m]
+
+
+@dataclass(frozen=True)
+class Spline:
+    """Floating spline support of a pinion: elastic up to stick_limit, sliding
+    with friction up to clearance, elastic again beyond."""
+
+    gear: str
+    stiffness: float  # shaft bending stiffness k_w [N/m]
+    damping: tuple[float, float]  # c_wx, c_wy [N s/m]
+    clearance: float  # S2 [m]
+    friction_coefficient: float  # tau_0
+    spline_radius: float  # pitch radius of the spline teeth, turns shaft torque into F_N [m]
+    friction_velocity: float  # regularisation velocity of sgn(v) [m/s]
+    friction_damping: float  # c_m [N s/m]
+    transition: float  # width of the smoothed region switches [m]
+
+
+@dataclass(frozen=True)
+class Shaft:
+    """Linear torsional spring-damper between two coaxial bodies."""
+
+    name: str
+    a: str
+    b: str
+    stiffness: float  # [N m/rad]
+    damping: float  # [N m s/rad]
+
+
+@dataclass(frozen=True)
+class Operating:
+    input_body: str
+    output_body: str
+    input_power: float  # [W]
+    input_speed: float  # [rad/s]
+
+    @property
+    def input_torque(self) -> float:
+        """[N m]"""
+        return self.input_power / self.input_speed
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    duration: float | None = None  # [s]; None: transient + averaging turns
+    step: float | None = None  # [s]; None: chosen from the linearised model
+    transient: float | None = None  # [s]; None: bounded from the modal decay rates
+    averaging_turns: int = 2  # whole periods of the slowest excitation averaged
+    record_every: int = 1  # record every n-th step
+
+
+@dataclass(frozen=True)
+class LoadSharingGroup:
+    """Pairs whose dynamic load-sharing coefficients are compared; with
+    sub_groups the coefficient of a pair is normalised by the mean of its own
+    sub-group (the paper's stage-II convention) and globally as well."""
+
+    name: str
+    pairs: tuple[str, ...]
+    sub_groups: tuple[tuple[str, ...], ...] = ()
+
+
+@dataclass(frozen=True)
+class Transmission:
+    name: str
+    source: str  # file the model was read from
+    content_hash: str
+    gears: dict[str, Gear]
+    rotors: dict[str, Rotor]
+    meshes: dict[str, Mesh]
+    bearings: tuple[Bearing, ...]
+    splines: tuple[Spline, ...]
+    shafts: tuple[Shaft, ...]
+    operating: Operating
+    solver: SolverSettings
+    load_sharing: tuple[LoadSharingGroup, ...]
+    meta: dict = field(default_factory=dict)
+    paper_reference: dict = field(default_factory=dict)
+
+    @property
+    def bodies(self) -> list[str]:
+        """Every body name, gears first, in file order."""
+        return list(self.gears) + list(self.rotors)

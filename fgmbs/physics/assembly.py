@@ -1,0 +1,202 @@
+"""The transmission as a lumped system: degrees of freedom, how every element
+sees them, the linearised M, C, K, the static state under load, and the forces
+of every element from a state (shared by post-processing and the scipy
+reference).
+
+Degrees of freedom: per gear (a, b, phi) with a, b its lateral coordinates
+[m] and phi its rotation [rad], positive in its nominal direction of rotation;
+per rotor one rotation [rad]."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fgmbs.model.transmission import Spline, Transmission
+from fgmbs.physics import force_laws
+from fgmbs.physics.errors import ErrorExcitation, mesh_error
+from fgmbs.physics.kinematics import Kinematics, kinematics
+from fgmbs.physics.stiffness_curve import periodic_interp
+
+
+def spline_parameters(spline: Spline, kin: Kinematics) -> tuple[float, ...]:
+    """(k_w, c_wx, c_wy, S1, S2, F_friction, v_eps, c_m, width) of the spline law.
+
+    F_N = nominal pinion torque / spline pitch radius is the normal force on
+    the spline teeth; S1 = tau_0 F_N / k_w is where the bending force reaches
+    the friction limit, so the teeth start to slide exactly where sticking can
+    no longer hold (decision, spec section 3)."""
+    normal_force = kin.nominal_torque[spline.gear] / spline.spline_radius
+    friction = spline.friction_coefficient * normal_force
+    s1 = min(friction / spline.stiffness, spline.clearance)
+    return (spline.stiffness, spline.damping[0], spline.damping[1], s1, spline.clearance, friction,
+            spline.friction_velocity, spline.friction_damping, spline.transition)
+
+
+@dataclass
+class Assembly:
+    """Index maps and coefficient vectors of every element."""
+
+    transmission: Transmission
+    kin: Kinematics
+    dof_names: list[str]
+    start: dict[str, int]  # body -> index of its first coordinate
+    mass: np.ndarray  # diagonal of M [kg or kg m^2]
+    mesh_vector: dict[str, np.ndarray]  # transverse mesh deflection = vector . q
+    mesh_error: dict[str, ErrorExcitation]
+    spline_params: dict[str, tuple]
+    load: np.ndarray  # constant generalised load: input and balancing output torque [N m]
+
+    @property
+    def n(self) -> int:
+        return len(self.dof_names)
+
+    def rotation(self, body: str) -> int:
+        """Index of a body's rotation coordinate."""
+        return self.start[body] + (2 if body in self.transmission.gears else 0)
+
+    # ---------------------------------------------------------- element forces
+
+    def mesh_state(self, name: str, t, q, v):
+        """Normal deflection [m], its rate [m/s] and stiffness [N/m] of a mesh;
+        q, v are (..., n) arrays, t matches their leading shape."""
+        mesh, k = self.transmission.meshes[name], self.kin.meshes[name]
+        c = self.mesh_vector[name] * k.cos_beta
+        e = self.mesh_error[name]
+        x = q @ c + e.value(t)
+        x_dot = v @ c + e.rate(t)
+        stiffness = periodic_interp(mesh.stiffness.values, k.mesh_frequency * t + mesh.stiffness_phase)
+        return x, x_dot, stiffness
+
+    def mesh_force(self, name: str, t, q, v):
+        """Normal mesh force [N]."""
+        mesh = self.transmission.meshes[name]
+        x, x_dot, stiffness = self.mesh_state(name, t, q, v)
+        return force_laws.mesh_force(x, x_dot, stiffness, mesh.damping, mesh.backlash)
+
+    def bearing_forces(self, index: int, q, v):
+        """Reactions of bearing `index` along its gear's (a, b) coordinates [N]."""
+        b = self.transmission.bearings[index]
+        i = self.start[b.gear]
+        return tuple(force_laws.bearing_force(q[..., i + j], v[..., i + j], b.stiffness[j], b.damping[j], b.clearance)
+                     for j in range(2))
+
+    def spline_forces(self, index: int, q, v):
+        """Support force on the floating pinion of spline `index` (Fa, Fb) [N]."""
+        s = self.transmission.splines[index]
+        i = self.start[s.gear]
+        return force_laws.spline_force(q[..., i], q[..., i + 1], v[..., i], v[..., i + 1], self.spline_params[s.gear])
+
+    def shaft_torque(self, index: int, q, v):
+        """Torque shaft `index` carries from end a to end b [N m]."""
+        s = self.transmission.shafts[index]
+        ia, ib = self.rotation(s.a), self.rotation(s.b)
+        return s.stiffness * (q[..., ia] - q[..., ib]) + s.damping * (v[..., ia] - v[..., ib])
+
+    def generalised_force(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Sum of all element forces and loads on the coordinates (1-D state)."""
+        f = self.load.copy()
+        for name, vec in self.mesh_vector.items():
+            f -= self.mesh_force(name, t, q, v) * self.kin.meshes[name].cos_beta * vec
+        for i, b in enumerate(self.transmission.bearings):
+            j = self.start[b.gear]
+            fa, fb = self.bearing_forces(i, q, v)
+            f[j] -= fa
+            f[j + 1] -= fb
+        for i, s in enumerate(self.transmission.splines):
+            j = self.start[s.gear]
+            fa, fb = self.spline_forces(i, q, v)
+            f[j] += fa
+            f[j + 1] += fb
+        for i, s in enumerate(self.transmission.shafts):
+            torque = self.shaft_torque(i, q, v)
+            f[self.rotation(s.a)] -= torque
+            f[self.rotation(s.b)] += torque
+        return f
+
+    # ---------------------------------------------------------- linear system
+
+    def linear_matrices(self, with_friction_slope: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """M, C, K of the system linearised about full contact with mean mesh
+        stiffness, zero clearances and elastic splines. With
+        `with_friction_slope` the spline damping includes the slope of the
+        regularised friction law, F_friction / v_eps, which bounds the explicit
+        step while a pinion slides."""
+        n, t = self.n, self.transmission
+        k_mat, c_mat = np.zeros((n, n)), np.zeros((n, n))
+        for name, vec in self.mesh_vector.items():
+            c = vec * self.kin.meshes[name].cos_beta
+            k_mat += t.meshes[name].stiffness.mean * np.outer(c, c)
+            c_mat += t.meshes[name].damping * np.outer(c, c)
+        for b in t.bearings:
+            for j in range(2):
+                i = self.start[b.gear] + j
+                k_mat[i, i] += b.stiffness[j]
+                c_mat[i, i] += b.damping[j]
+        for s in t.splines:
+            p = self.spline_params[s.gear]
+            slope = p[5] / p[6] + p[7] if with_friction_slope else 0.0
+            for j in range(2):
+                i = self.start[s.gear] + j
+                k_mat[i, i] += s.stiffness
+                c_mat[i, i] += s.damping[j] + slope
+        for s in t.shafts:
+            ia, ib = self.rotation(s.a), self.rotation(s.b)
+            for mat, value in ((k_mat, s.stiffness), (c_mat, s.damping)):
+                mat[ia, ia] += value
+                mat[ib, ib] += value
+                mat[ia, ib] -= value
+                mat[ib, ia] -= value
+        return np.diag(self.mass), c_mat, k_mat
+
+    def static_state(self) -> np.ndarray:
+        """Deflection under the nominal load with every mesh on its drive flank
+        and every bearing against the side it is pushed to [m, rad]; the free
+        rigid-body rotation is fixed by the minimum-norm solution."""
+        t = self.transmission
+        _, _, k_mat = self.linear_matrices()
+        offset = np.zeros(self.n)
+        for name, vec in self.mesh_vector.items():
+            c = vec * self.kin.meshes[name].cos_beta
+            mesh = t.meshes[name]
+            offset -= mesh.stiffness.mean * (self.mesh_error[name].constant - mesh.backlash) * c
+        q = np.linalg.lstsq(k_mat, self.load + offset, rcond=None)[0]
+        for _ in range(3):  # bearings take up their clearance on the side they are loaded
+            shift = offset.copy()
+            for b in t.bearings:
+                for j in range(2):
+                    i = self.start[b.gear] + j
+                    shift[i] += b.stiffness[j] * b.clearance * np.sign(q[i])
+            q = np.linalg.lstsq(k_mat, self.load + shift, rcond=None)[0]
+        return q
+
+
+def assemble(t: Transmission, kin: Kinematics | None = None) -> Assembly:
+    """Index every coordinate and compute the coefficient vector of every mesh."""
+    kin = kin or kinematics(t)
+    dof_names, start, mass = [], {}, []
+    for g in t.gears.values():
+        start[g.name] = len(dof_names)
+        dof_names += [f"{g.name}.{g.lateral_dofs[0]}", f"{g.name}.{g.lateral_dofs[1]}", f"{g.name}.phi"]
+        mass += [g.mass, g.mass, g.inertia]
+    for r in t.rotors.values():
+        start[r.name] = len(dof_names)
+        dof_names.append(f"{r.name}.phi")
+        mass.append(r.inertia)
+    n = len(dof_names)
+    vectors = {}
+    for name, k in kin.meshes.items():
+        vec = np.zeros(n)
+        i, j = start[k.driver], start[k.driven]
+        vec[i:i + 2] += k.plane_direction
+        vec[i + 2] += k.lever_driver
+        vec[j:j + 2] -= k.plane_direction
+        vec[j + 2] -= k.lever_driven
+        vectors[name] = vec
+    asm = Assembly(t, kin, dof_names, start, np.array(mass), vectors,
+                   {name: mesh_error(t, kin, name) for name in t.meshes},
+                   {s.gear: spline_parameters(s, kin) for s in t.splines}, np.zeros(n))
+    asm.load[asm.rotation(t.operating.input_body)] += t.operating.input_torque
+    asm.load[asm.rotation(t.operating.output_body)] -= kin.output_torque
+    return asm

@@ -1,0 +1,214 @@
+"""Layout geometry and kinematics: pitch points, lines of action, base-circle
+levers, nominal speeds and the nominal torque flow of a transmission.
+
+Every rotation coordinate is counted positive in the body's nominal direction
+of rotation, so base-circle levers and nominal speeds are positive."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fgmbs.model.transmission import Gear, ModelError, Transmission
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v)
+
+
+def _perp(v: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Component of v perpendicular to a unit axis."""
+    return v - (v @ axis) * axis
+
+
+def transverse_pressure_angle(gear: Gear) -> float:
+    """alpha_t = atan(tan alpha_n / cos beta) [rad] (ISO 21771); alpha_n for
+    spur and face gears."""
+    return float(np.arctan(np.tan(gear.pressure_angle) / np.cos(gear.helix_angle)))
+
+
+def _face_pair(a: Gear, b: Gear) -> tuple[Gear, Gear] | None:
+    """(pinion, face gear) if the pair is a face-gear pair."""
+    if a.kind == "face":
+        return b, a
+    if b.kind == "face":
+        return a, b
+    return None
+
+
+def check_mesh_geometry(a: Gear, b: Gear, tolerance: float) -> str | None:
+    """Why two gears cannot mesh at their layout positions, or None.
+
+    Cylindrical pairs: parallel axes, equal module, pressure and helix angle,
+    centre distance = r_a + r_b, overlapping face widths. Face-gear pairs:
+    a spur pinion whose axis crosses the face-gear axis at right angles, its
+    centre at the face-gear pitch radius and one pinion pitch radius off the
+    face-gear pitch plane."""
+    for key in ("module", "pressure_angle"):
+        if not np.isclose(getattr(a, key), getattr(b, key)):
+            return f"'{a.name}' and '{b.name}' have different {key.replace('_', ' ')}s; meshing gears need equal ones"
+    face = _face_pair(a, b)
+    if face:
+        pinion, wheel = face
+        if pinion.kind != "spur":
+            return f"the face gear '{wheel.name}' must mesh a spur pinion, '{pinion.name}' is {pinion.kind}"
+        if abs(pinion.axis @ wheel.axis) > 1e-9:
+            return f"the axes of '{pinion.name}' and '{wheel.name}' must cross at right angles"
+        d = pinion.centre - wheel.centre
+        radial = np.linalg.norm(_perp(d, wheel.axis))
+        axial = abs(d @ wheel.axis)
+        if abs(radial - wheel.pitch_radius) > tolerance or abs(axial - pinion.pitch_radius) > tolerance:
+            return (f"pinion '{pinion.name}' sits {radial * 1e3:.3f} mm from the axis of '{wheel.name}' and "
+                    f"{axial * 1e3:.3f} mm off its pitch plane; expected {wheel.pitch_radius * 1e3:.3f} mm and "
+                    f"{pinion.pitch_radius * 1e3:.3f} mm (the two pitch radii)")
+        return None
+    if a.kind != b.kind or not np.isclose(a.helix_angle, b.helix_angle):
+        return f"'{a.name}' ({a.kind}) and '{b.name}' ({b.kind}) need the same kind and helix angle to mesh"
+    if abs(abs(a.axis @ b.axis) - 1) > 1e-9:
+        return f"'{a.name}' and '{b.name}' are cylindrical gears with axes that are not parallel"
+    d = b.centre - a.centre
+    distance = np.linalg.norm(_perp(d, a.axis))
+    expected = a.pitch_radius + b.pitch_radius
+    if abs(distance - expected) > tolerance:
+        return (f"centre distance of '{a.name}' and '{b.name}' is {distance * 1e3:.3f} mm but their pitch radii add "
+                f"up to {expected * 1e3:.3f} mm; move a centre (centre_mm) or correct the gear data")
+    if abs(d @ a.axis) >= (a.face_width + b.face_width) / 2:
+        return f"the face widths of '{a.name}' and '{b.name}' do not overlap along the axis"
+    return None
+
+
+def pitch_point(a: Gear, b: Gear) -> np.ndarray:
+    """World position of the pitch point of a pair [m]."""
+    face = _face_pair(a, b)
+    if face:
+        pinion, wheel = face
+        toward = _unit(((wheel.centre - pinion.centre) @ wheel.axis) * wheel.axis)
+        return pinion.centre + pinion.pitch_radius * toward
+    return a.centre + a.pitch_radius * _unit(_perp(b.centre - a.centre, a.axis))
+
+
+@dataclass(frozen=True)
+class MeshKinematics:
+    """Kinematics of one mesh at the layout position."""
+
+    name: str
+    driver: str
+    driven: str
+    contact_point: np.ndarray  # pitch point [m]
+    normal: np.ndarray  # world unit vector of the transverse line of action; force on the driven gear is +F n
+    plane_direction: np.ndarray  # the same direction in the gears' lateral coordinates (2,)
+    lever_driver: float  # transverse base radius of the driver [m]
+    lever_driven: float  # transverse base radius of the driven gear [m]
+    cos_beta: float  # normal displacement = cos(beta) * transverse displacement
+    pressure_angle: float  # transverse [rad]
+    mesh_frequency: float  # [Hz]
+
+    @property
+    def direction_angle(self) -> float:
+        """Angle of the line of action in the lateral coordinates, alpha_ij [rad]."""
+        return float(np.arctan2(self.plane_direction[1], self.plane_direction[0]))
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """Nominal motion of a transmission."""
+
+    spin: dict[str, np.ndarray]  # gear -> unit vector of its nominal angular velocity
+    speed: dict[str, float]  # body -> nominal speed [rad/s] (positive)
+    meshes: dict[str, MeshKinematics]
+    nominal_torque: dict[str, float]  # body -> torque it passes on [N m]
+    nominal_force: dict[str, float]  # mesh -> nominal normal mesh force [N]
+    output_torque: float  # torque that balances the input at the output body [N m]
+
+    def rotation_sense(self, gear: Gear) -> float:
+        """+1 if the gear turns counter-clockwise in its (a, b) lateral coordinates."""
+        a, b = gear.lateral_axes
+        return float(np.sign(np.cross(a, b) @ self.spin[gear.name]))
+
+
+def kinematics(t: Transmission) -> Kinematics:
+    """Spin directions, speeds, lines of action and the nominal torque flow,
+    derived from the layout alone."""
+    spin: dict[str, np.ndarray] = {}
+    speed = {t.operating.input_body: t.operating.input_speed}
+    # rotation directions and speeds spread from the input through shafts and meshes
+    pending = True
+    while pending:
+        pending = False
+        for s in t.shafts:
+            for x, y in ((s.a, s.b), (s.b, s.a)):
+                if x in speed and y not in speed:
+                    speed[y] = speed[x]
+                    pending = True
+                if x in spin and y in t.gears and y not in spin:
+                    spin[y] = spin[x]  # coaxial: a shaft turns both ends alike
+                    pending = True
+        for m in t.meshes.values():
+            gi, gj = t.gears[m.driver], t.gears[m.driven]
+            for g in (gi, gj):
+                if g.name in speed and g.name not in spin:
+                    spin[g.name] = g.axis.copy()  # the first gear of a chain sets the sense
+                    pending = True
+            p = pitch_point(gi, gj)
+            for x, y in ((gi, gj), (gj, gi)):
+                if x.name in spin and y.name not in spin:
+                    v = np.cross(spin[x.name], p - x.centre)
+                    sense = np.sign(np.cross(y.axis, p - y.centre) @ v)
+                    spin[y.name] = sense * y.axis
+                    pending = True
+                if x.name in speed and y.name not in speed:
+                    speed[y.name] = speed[x.name] * x.pitch_radius / y.pitch_radius
+                    pending = True
+    meshes = {}
+    for m in t.meshes.values():
+        gi, gj = t.gears[m.driver], t.gears[m.driven]
+        p = pitch_point(gi, gj)
+        alpha = transverse_pressure_angle(gi if gi.kind != "face" else gj)
+        tangent = _unit(np.cross(spin[gi.name], p - gi.centre))
+        radial = _unit(_perp(p - gi.centre, gi.axis))
+        n = np.cos(alpha) * tangent + np.sin(alpha) * radial
+        w_i, w_j = gi.lateral_axes @ n, gj.lateral_axes @ n
+        if not (np.isclose(np.linalg.norm(w_i), 1.0) and np.allclose(w_i, w_j)):
+            raise ModelError(f"{t.source}: [[mesh]] '{m.name}': its line of action {np.round(n, 4).tolist()} does not lie "
+                             f"in the lateral coordinates of both '{gi.name}' {list(gi.lateral_dofs)} and '{gj.name}' "
+                             f"{list(gj.lateral_dofs)}; choose lateral_dofs that span it")
+        lever_i = float(n @ np.cross(spin[gi.name], p - gi.centre))
+        lever_j = float(n @ np.cross(spin[gj.name], p - gj.centre))
+        helix = gi.helix_angle if gi.kind != "face" else gj.helix_angle
+        meshes[m.name] = MeshKinematics(
+            m.name, m.driver, m.driven, p, n, w_i, lever_i, lever_j, float(np.cos(helix)), alpha,
+            speed[gi.name] * gi.teeth / (2 * np.pi))
+    torque, force = _torque_flow(t, meshes)
+    return Kinematics(spin, speed, meshes, torque, force, torque[t.operating.output_body])
+
+
+def _torque_flow(t: Transmission, meshes: dict[str, MeshKinematics]) -> tuple[dict, dict]:
+    """Nominal torques [N m] and normal mesh forces [N] when every split divides
+    power equally: a torque passes through a shaft whole and divides equally
+    among the meshes its body drives; a body driven by several meshes adds up
+    their torques."""
+    feeders = {b: [m for m in t.meshes.values() if m.driven == b] for b in t.bodies}
+    torque = {t.operating.input_body: t.operating.input_torque}
+    force: dict[str, float] = {}
+    finished: set[str] = set()
+    progress = True
+    while progress:
+        progress = False
+        for body in [b for b in torque if b not in finished]:
+            finished.add(body)
+            progress = True
+            driven = [m for m in t.meshes.values() if m.driver == body]
+            for m in driven:
+                k = meshes[m.name]
+                force[m.name] = torque[body] / (len(driven) * k.lever_driver * k.cos_beta)
+            for s in t.shafts:
+                other = s.b if s.a == body else s.a if s.b == body else None
+                if other is not None and other not in torque:
+                    torque[other] = torque[body]
+        for body in t.bodies:
+            if body not in torque and feeders[body] and all(m.name in force for m in feeders[body]):
+                torque[body] = sum(force[m.name] * meshes[m.name].cos_beta * meshes[m.name].lever_driven
+                                   for m in feeders[body])
+                progress = True
+    return torque, force

@@ -1,0 +1,77 @@
+"""What the linearised system says about time integration: the fastest mode
+(stability of the explicit step), the slowest decay (length of the start-up
+transient) and the slowest periodic excitation (averaging window)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fgmbs.physics.assembly import Assembly
+
+RK4_STABILITY = 2.78  # |h lambda| at the RK4 stability boundary on the negative real axis (2.83 on the imaginary)
+STEP_SAFETY = 0.8  # margin for stiffness fluctuation and contact switching
+STEPS_PER_MESH_PERIOD = 20  # resolution of the fastest mesh-stiffness cycle
+TRANSIENT_DECAY = 100.0  # the start-up transient is over when the slowest mode has decayed by this factor
+TRANSIENT_BOUNDS = (0.05, 0.5)  # [s]
+
+
+@dataclass(frozen=True)
+class StepChoice:
+    step: float  # [s]
+    stable_step: float  # RK4 stability limit of the linearised model x safety [s]
+    reason: str
+    fastest_eigenvalue: float  # |lambda|max of the state matrix [1/s]
+    highest_frequency: float  # highest undamped natural frequency [Hz]
+
+
+def eigenvalues(asm: Assembly, with_friction_slope: bool = True) -> np.ndarray:
+    """Eigenvalues of the first-order state matrix of the linearised system [1/s]."""
+    m, c, k = asm.linear_matrices(with_friction_slope)
+    inv_m = np.diag(1.0 / np.diag(m))
+    n = asm.n
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-inv_m @ k, -inv_m @ c]])
+    return np.linalg.eigvals(a)
+
+
+def natural_frequencies(asm: Assembly) -> np.ndarray:
+    """Undamped natural frequencies of the linearised system, ascending [Hz]."""
+    m, _, k = asm.linear_matrices()
+    scale = 1.0 / np.sqrt(np.diag(m))
+    omega2 = np.linalg.eigvalsh(scale[:, None] * k * scale[None, :])
+    return np.sqrt(np.clip(omega2, 0.0, None)) / (2 * np.pi)
+
+
+def choose_step(asm: Assembly) -> StepChoice:
+    """Largest step that is stable for the linearised model (including the
+    slope of the regularised spline friction) with a margin, and that resolves
+    the fastest mesh cycle."""
+    lam = np.abs(eigenvalues(asm)).max()
+    stable = STEP_SAFETY * RK4_STABILITY / lam
+    mesh = 1.0 / max(k.mesh_frequency for k in asm.kin.meshes.values()) / STEPS_PER_MESH_PERIOD
+    f_max = natural_frequencies(asm).max()
+    if stable < mesh:
+        return StepChoice(stable, stable, f"RK4 stability of the fastest mode (|lambda| = {lam:.3g} 1/s)", lam, f_max)
+    return StepChoice(mesh, stable, f"{STEPS_PER_MESH_PERIOD} steps per mesh period", lam, f_max)
+
+
+def transient_bound(asm: Assembly) -> float:
+    """Time for the slowest-decaying elastic mode to fall by TRANSIENT_DECAY
+    [s], within TRANSIENT_BOUNDS; the rigid-body rotation (lambda = 0) is left out."""
+    lam = eigenvalues(asm, with_friction_slope=False)
+    decay = -lam.real[np.abs(lam) > 1.0]
+    slowest = decay[decay > 0].min()
+    return float(np.clip(np.log(TRANSIENT_DECAY) / slowest, *TRANSIENT_BOUNDS))
+
+
+def excitation_periods(asm: Assembly) -> list[tuple[float, str]]:
+    """Periods of the periodic excitations, slowest first: the turn of every
+    gear with an eccentricity error and every mesh cycle [s, label]."""
+    out = []
+    for g in asm.transmission.gears.values():
+        if g.eccentricity > 0:
+            out.append((2 * np.pi / asm.kin.speed[g.name], f"turn of {g.name}"))
+    for name, k in asm.kin.meshes.items():
+        out.append((1.0 / k.mesh_frequency, f"mesh cycle {name}"))
+    return sorted(out, reverse=True)

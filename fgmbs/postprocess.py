@@ -1,0 +1,28 @@
+"""Element forces from the recorded motion: the same force laws as the
+connectors (fgmbs.physics.force_laws) evaluated on the sampled states."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from fgmbs.physics.assembly import Assembly
+
+
+def element_series(asm: Assembly, time: np.ndarray, q: np.ndarray, v: np.ndarray) -> dict[str, np.ndarray]:
+    """Mesh forces and deflections, bearing and spline forces, spline radial
+    displacements and shaft torques over time."""
+    t = asm.transmission
+    out = {}
+    for name in t.meshes:
+        x, _, _ = asm.mesh_state(name, time, q, v)
+        out[f"mesh_deflection.{name}"] = x
+        out[f"mesh_force.{name}"] = asm.mesh_force(name, time, q, v)
+    for i, b in enumerate(t.bearings):
+        out[f"bearing_force.{b.gear}"] = np.stack(asm.bearing_forces(i, q, v), axis=-1)
+    for i, s in enumerate(t.splines):
+        j = asm.start[s.gear]
+        out[f"spline_force.{s.gear}"] = np.stack(asm.spline_forces(i, q, v), axis=-1)
+        out[f"spline_radius.{s.gear}"] = np.hypot(q[:, j], q[:, j + 1])
+    for i, s in enumerate(t.shafts):
+        out[f"shaft_torque.{s.name}"] = asm.shaft_torque(i, q, v)
+    return out

@@ -1,0 +1,47 @@
+"""Results of one simulation: named time series and run information, saved
+to and loaded from one .npz file."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass
+class Results:
+    """`time` [s] and named series sampled at those times, SI units:
+    `q`, `v` (samples x coordinates, names in info["dof_names"]),
+    `mesh_force.NAME` [N], `mesh_deflection.NAME` [m], `bearing_force.GEAR`
+    (samples x 2) [N], `spline_force.GEAR` (samples x 2) [N],
+    `spline_radius.GEAR` [m], `shaft_torque.NAME` [N m], `dlsc.NAME` [-]."""
+
+    time: np.ndarray
+    series: dict[str, np.ndarray]
+    info: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.series[name]
+
+    def names(self, prefix: str) -> list[str]:
+        """Item names of one kind of series: names("mesh_force") -> ["12", "13", ...]."""
+        return [k.split(".", 1)[1] for k in self.series if k.startswith(prefix + ".")]
+
+    def coordinate(self, dof: str) -> np.ndarray:
+        """One coordinate over time, by name ("O4.x", "O10.phi")."""
+        return self.series["q"][:, self.info["dof_names"].index(dof)]
+
+    def save(self, path: str | Path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez_compressed(path, time=self.time, info=np.array(json.dumps(self.info, default=float)),
+                            **{f"series:{k}": v for k, v in self.series.items()})
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> "Results":
+        with np.load(path) as data:
+            series = {k.split(":", 1)[1]: data[k] for k in data.files if k.startswith("series:")}
+            return cls(data["time"], series, json.loads(str(data["info"])))

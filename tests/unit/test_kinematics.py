@@ -1,0 +1,61 @@
+"""Layout and kinematics of the reference machine against the derived numbers
+of spec section 1 (which follow from the paper's Table 1 and operating point)."""
+
+import numpy as np
+import pytest
+
+from fgmbs.model import load_model
+from fgmbs.physics.kinematics import kinematics
+
+
+@pytest.fixture(scope="module")
+def kin():
+    from tests.conftest import MODELS
+
+    return kinematics(load_model(MODELS / "fgdpsts.toml"))
+
+
+def test_rotation_frequencies(kin):
+    hz = {k: v / (2 * np.pi) for k, v in kin.speed.items()}
+    # spec section 1: O1 146.3 Hz, O2-O5 22.34 Hz, O6-O9 10.51 Hz, O10 2.482 Hz (4 significant digits)
+    assert hz["O1"] == pytest.approx(146.33, rel=1e-4)
+    for g in ("O2", "O3", "O4", "O5"):
+        assert hz[g] == pytest.approx(22.335, rel=2e-4)
+    for g in ("O6", "O7", "O8", "O9"):
+        assert hz[g] == pytest.approx(10.511, rel=2e-4)
+    assert hz["O10"] == pytest.approx(2.4817, rel=2e-4)
+
+
+def test_mesh_frequencies(kin):
+    # spec section 1: stage I 4243.7 Hz, stage II 536.0 Hz
+    assert kin.meshes["12"].mesh_frequency == pytest.approx(4243.7, abs=0.05)
+    for m in ("46", "47", "58", "59", "610", "710", "810", "910"):
+        assert kin.meshes[m].mesh_frequency == pytest.approx(536.0, abs=0.05)
+
+
+def test_nominal_torques_and_overall_ratio(kin):
+    # spec section 1: 7125.8 N m per face gear / pinion shaft, 7571.1 N m per idler, ratio 58.966
+    assert kin.nominal_torque["O4"] == pytest.approx(7125.8, abs=0.05)
+    assert kin.nominal_torque["O6"] == pytest.approx(7571.1, abs=0.05)
+    # (rel 1e-6: the layout centres are written to 0.1 um, the base-circle levers come from them)
+    assert kin.output_torque / kin.nominal_torque["prime_mover"] == pytest.approx(190 / 29 * 216 / 24, rel=1e-6)
+    # nominal stage-I mesh force T_in / 2 / (r1 cos alpha_n) = 26.6 kN
+    assert kin.nominal_force["12"] == pytest.approx(2175.2384 / 2 / (0.0435 * np.cos(np.radians(20))), rel=1e-6)
+
+
+def test_all_power_paths_turn_the_output_the_same_way(kin):
+    # the two face gears, both pinions and O10 must agree for the paths to merge
+    assert np.allclose(kin.spin["O2"], kin.spin["O3"]) and np.allclose(kin.spin["O4"], kin.spin["O5"])
+    for idler in ("O6", "O7", "O8", "O9"):
+        assert np.allclose(kin.spin[idler], -kin.spin["O10"])
+
+
+def test_stage_one_line_of_action_angle_is_the_papers(kin):
+    # paper: alpha_I(1j) = -pi/2 + alpha_n + gamma, with gamma = 0 for O2 straight above O1
+    assert np.degrees(kin.meshes["12"].direction_angle) == pytest.approx(-90 + 20, abs=1e-9)
+
+
+def test_floating_pinion_forces_cancel(kin):
+    # idlers 180 degrees apart: the two mesh normals on each pinion are opposite (spec section 6)
+    assert np.allclose(kin.meshes["46"].normal, -kin.meshes["47"].normal)
+    assert np.allclose(kin.meshes["58"].normal, -kin.meshes["59"].normal)
