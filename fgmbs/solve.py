@@ -46,7 +46,8 @@ def plan(asm: Assembly, duration: float | None = None, step: float | None = None
     transient = s.transient if s.transient is not None else modal.transient_bound(asm)
     slowest = modal.excitation_periods(asm)[0][0]
     total = duration or s.duration or transient + s.averaging_turns * slowest
-    return RunPlan(h, reason, choice.stable_step, total, min(transient, total / 2), int(round(total / h)))
+    steps = int(np.ceil(total / h - 1e-6))  # never end short of the last averaging period
+    return RunPlan(h, reason, choice.stable_step, total, min(transient, total / 2), steps)
 
 
 def simulate(t: Transmission, duration: float | None = None, step: float | None = None,
@@ -70,16 +71,17 @@ def simulate(t: Transmission, duration: float | None = None, step: float | None 
     settings.solution.file.write = False
     settings.timeIntegration.automaticStepSize = False
     settings.solution.sensors.writePeriod = run.step * record * (1 - 1e-9)
-    settings.displayComputationTime = False
-    settings.displayStatistics = False
+    settings.show.computationTime = False
+    settings.show.statistics = False
 
     bar = _progress_bar(run.duration, t.name) if progress else None
     failure = {}
     counter = [0]
+    check_every = max(1, min(CHECK_EVERY, run.steps // 50))
 
     def monitor(mbs_, time_now):
         counter[0] += 1
-        if counter[0] % CHECK_EVERY:
+        if counter[0] % check_every:
             return True
         q = mbs_.systemData.GetODE2Coordinates()
         if not np.all(np.isfinite(q)):
@@ -103,13 +105,16 @@ def simulate(t: Transmission, duration: float | None = None, step: float | None 
     wall = clock.perf_counter() - started
     if bar is not None:
         bar.close()
+    time, q, v = _collect(model, asm)
+    bad = ~np.all(np.isfinite(q), axis=1) | (np.abs(q[:, lateral]).max(axis=1, initial=0.0) > RUNAWAY_DISPLACEMENT)
+    if bad.any() and not failure:  # blew up between two checks
+        failure.update(time=float(time[np.argmax(bad)]), what="a coordinate became NaN or ran away")
     if failure:
         raise SimulationDiverged(
             f"{t.source}: the integration diverged at t = {failure['time']:.4g} s ({failure['what']}). "
             f"The step {run.step:.3g} s is likely above the stability limit of this model or the model is "
             f"non-physical; the linearised model is stable below about {run.stable_step / modal.STEP_SAFETY:.3g} s: "
             f"try --step {run.stable_step / 2:.3g}. No results were written.")
-    time, q, v = _collect(model, asm)
     series = {"q": q, "v": v, **element_series(asm, time, q, v)}
     info = {
         "model": t.name, "source": t.source, "content_hash": t.content_hash, "solver": solver,

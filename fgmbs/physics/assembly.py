@@ -20,18 +20,22 @@ from fgmbs.physics.kinematics import Kinematics, kinematics
 from fgmbs.physics.stiffness_curve import periodic_interp
 
 
-def spline_parameters(spline: Spline, kin: Kinematics) -> tuple[float, ...]:
-    """(k_w, c_wx, c_wy, S1, S2, F_friction, v_eps, c_m, width) of the spline law.
+def spline_parameters(spline: Spline, kin: Kinematics) -> force_laws.SplineLaw:
+    """The spline law of a floating pinion.
 
     F_N = nominal pinion torque / spline pitch radius is the normal force on
     the spline teeth; S1 = tau_0 F_N / k_w is where the bending force reaches
     the friction limit, so the teeth start to slide exactly where sticking can
-    no longer hold (decision, spec section 3)."""
+    no longer hold (decision, spec section 3). The switch at S1 is at most S1
+    wide, so that the elastic zone never holds more than about the friction
+    limit (without friction the pinion floats freely); the switch at S2 is
+    `transition` wide."""
     normal_force = kin.nominal_torque[spline.gear] / spline.spline_radius
     friction = spline.friction_coefficient * normal_force
     s1 = min(friction / spline.stiffness, spline.clearance)
-    return (spline.stiffness, spline.damping[0], spline.damping[1], s1, spline.clearance, friction,
-            spline.friction_velocity, spline.friction_damping, spline.transition)
+    return force_laws.SplineLaw(spline.stiffness, spline.damping[0], spline.damping[1], s1, spline.clearance,
+                                friction, spline.friction_velocity, spline.friction_damping,
+                                min(spline.transition, max(s1, 1e-9)), spline.transition)
 
 
 @dataclass
@@ -45,7 +49,7 @@ class Assembly:
     mass: np.ndarray  # diagonal of M [kg or kg m^2]
     mesh_vector: dict[str, np.ndarray]  # transverse mesh deflection = vector . q
     mesh_error: dict[str, ErrorExcitation]
-    spline_params: dict[str, tuple]
+    spline_params: dict[str, force_laws.SplineLaw]
     load: np.ndarray  # constant generalised load: input and balancing output torque [N m]
 
     @property
@@ -135,8 +139,8 @@ class Assembly:
                 k_mat[i, i] += b.stiffness[j]
                 c_mat[i, i] += b.damping[j]
         for s in t.splines:
-            p = self.spline_params[s.gear]
-            slope = p[5] / p[6] + p[7] if with_friction_slope else 0.0
+            law = self.spline_params[s.gear]
+            slope = law.friction / law.friction_velocity + law.friction_damping if with_friction_slope else 0.0
             for j in range(2):
                 i = self.start[s.gear] + j
                 k_mat[i, i] += s.stiffness

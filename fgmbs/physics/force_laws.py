@@ -6,6 +6,8 @@ Exudyn symbolic expressions (compiled user functions of the connectors)."""
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 
@@ -61,25 +63,37 @@ def smooth_step(s, ops=NumpyOps):
     return u * u * (3.0 - 2.0 * u)
 
 
-def spline_force(x, y, vx, vy, params, ops=NumpyOps):
-    """Support force on a floating pinion (Fx, Fy) [N] from its lateral
-    displacement (x, y) [m] and velocity [m/s] (spec section 3).
+class SplineLaw(NamedTuple):
+    """Parameters of the floating-spline support law."""
 
-    `params` = (k_w, c_wx, c_wy, S1, S2, F_friction, v_eps, c_m, width):
+    stiffness: float  # k_w [N/m]
+    damping_x: float  # c_wx [N s/m]
+    damping_y: float  # c_wy [N s/m]
+    stick_limit: float  # S1 [m]
+    clearance: float  # S2 [m]
+    friction: float  # tau_0 F_N [N]
+    friction_velocity: float  # v_eps of tanh(v / v_eps) [m/s]
+    friction_damping: float  # c_m [N s/m]
+    width_stick: float  # width of the switch at S1 [m]
+    width_clearance: float  # width of the switch at S2 [m]
+
+
+def spline_force(x, y, vx, vy, law: SplineLaw, ops=NumpyOps):
+    """Support force on a floating pinion (Fx, Fy) [N] from its lateral
+    displacement (x, y) [m] and velocity [m/s] (spec section 3):
     - R < S1: the spline shaft bends elastically, k_w R with damping c_w;
-    - S1 <= R <= S2: the spline teeth slide: friction F_friction tanh(R'/v_eps)
+    - S1 <= R <= S2: the spline teeth slide: friction tau_0 F_N tanh(R'/v_eps)
       (regularised sgn) plus friction damping c_m R';
     - R > S2: the shaft bends again on the excess, k_w (R - S2) + c_w, plus friction.
-    The region switches are C1 smooth steps `width` wide, so that an explicit
-    integrator sees a continuous force."""
-    k_w, c_wx, c_wy, s1, s2, f_friction, v_eps, c_m, width = params
+    The region switches are C1 smooth steps, so that an explicit integrator sees
+    a continuous force."""
     r = ops.sqrt(x * x + y * y + 1e-24)
     r_dot = (x * vx + y * vy) / r
-    sliding = smooth_step((r - s1) / width, ops)
-    beyond = smooth_step((r - s2) / width, ops)
-    friction = f_friction * ops.tanh(r_dot / v_eps) + c_m * r_dot
-    radial = (1.0 - sliding) * k_w * r + sliding * friction + beyond * k_w * (r - s2)
+    sliding = smooth_step((r - law.stick_limit) / law.width_stick, ops)
+    beyond = smooth_step((r - law.clearance) / law.width_clearance, ops)
+    friction = law.friction * ops.tanh(r_dot / law.friction_velocity) + law.friction_damping * r_dot
+    radial = (1.0 - sliding) * law.stiffness * r + sliding * friction + beyond * law.stiffness * (r - law.clearance)
     elastic_share = 1.0 - sliding + beyond
-    fx = -radial * x / r - elastic_share * c_wx * vx
-    fy = -radial * y / r - elastic_share * c_wy * vy
+    fx = -radial * x / r - elastic_share * law.damping_x * vx
+    fy = -radial * y / r - elastic_share * law.damping_y * vy
     return fx, fy

@@ -44,7 +44,7 @@ def test_bearing_force_is_linear_beyond_clearance():
     assert force_laws.bearing_force(15e-6, 0.2, 2e8, 1e4, 10e-6) == pytest.approx(2e8 * 5e-6 + 1e4 * 0.2)
 
 
-SPLINE = (2e11, 3e4, 2e4, 0.1e-6, 50e-6, 2e4, 0.01, 3e3, 0.5e-6)
+SPLINE = force_laws.SplineLaw(2e11, 3e4, 2e4, 0.1e-6, 50e-6, 2e4, 0.01, 3e3, 0.1e-6, 0.5e-6)
 
 
 def test_spline_force_opposes_displacement_in_every_zone():
@@ -62,14 +62,15 @@ def test_spline_law_is_continuous_across_its_zones():
     fx, _ = force_laws.spline_force(r, 0 * r, 0.02 + 0 * r, 0 * r, SPLINE)
     # largest jump between neighbouring samples, against the elastic slope k_w dr:
     # the smoothed switches keep the law Lipschitz (no step an explicit integrator would chatter on)
-    k_w, dr = SPLINE[0], r[1] - r[0]
-    assert np.abs(np.diff(fx)).max() < 10 * k_w * dr
+    dr = r[1] - r[0]
+    assert np.abs(np.diff(fx)).max() < 10 * SPLINE.stiffness * dr
 
 
 def test_spline_beyond_s2_is_elastic_on_the_excess():
-    k_w, s2, friction = SPLINE[0], SPLINE[4], SPLINE[5]
-    fx, _ = force_laws.spline_force(70e-6, 0.0, 1.0, 0.0, SPLINE)  # fast outward sliding: friction saturated
-    expected = -(k_w * (70e-6 - s2) + friction * np.tanh(1.0 / 0.01) + SPLINE[7] * 1.0) - SPLINE[1] * 1.0
+    law = SPLINE
+    fx, _ = force_laws.spline_force(70e-6, 0.0, 1.0, 0.0, law)  # fast outward sliding: friction saturated
+    expected = -(law.stiffness * (70e-6 - law.clearance) + law.friction * np.tanh(1.0 / law.friction_velocity)
+                 + law.friction_damping * 1.0) - law.damping_x * 1.0
     assert fx == pytest.approx(expected, rel=1e-9)
 
 

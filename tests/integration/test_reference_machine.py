@@ -1,0 +1,125 @@
+"""The reference machine (models/fgdpsts.toml) simulated end to end: symmetry,
+torque balance through every ratio, step convergence, divergence handling and
+the command line's outputs."""
+
+import json
+
+import numpy as np
+import pytest
+
+from fgmbs.cli import main
+from fgmbs.load_sharing import load_sharing
+from fgmbs.model import load_model
+from fgmbs.physics.assembly import assemble
+from fgmbs.solve import SimulationDiverged, simulate
+
+SYMMETRIC = {
+    # no errors, equal connecting shafts and splines, isotropic linear stage-II supports: the two power paths and
+    # the two branches of each pinion are images of each other (O5's branch is O4's turned about O10's axis by
+    # 63.9 degrees). A per-coordinate clearance is a square dead zone, which that turn does not map onto itself,
+    # so the stage-II clearances are zero here.
+    "installation_error_um": 0.0, "eccentricity_error_um": 0.0, "support_clearance_stage2_um": 0.0,
+    "shaft.35.stiffness_Nm_per_rad": 4.82e6, "shaft.35.damping_Nm_s_per_rad": 21.2,
+    "spline.O5.stiffness_N_per_m": 2.12e11,
+    "spline.O4.damping_N_s_per_m": [3.19e4, 3.19e4], "spline.O5.damping_N_s_per_m": [3.19e4, 3.19e4],
+    **{f"bearing.{g}.stiffness_N_per_m": [2.09e11, 2.09e11] for g in ("O6", "O7", "O8", "O9")},
+    **{f"bearing.{g}.damping_N_s_per_m": [1.96e4, 1.96e4] for g in ("O6", "O7", "O8", "O9")},
+    "bearing.O10.stiffness_N_per_m": [5.12e12, 5.12e12], "bearing.O10.damping_N_s_per_m": [9.16e5, 9.16e5],
+    "solver.transient_s": 0.2, "solver.duration_s": 0.25,
+}
+
+
+@pytest.fixture(scope="module")
+def baseline():
+    from tests.conftest import MODELS
+
+    t = load_model(MODELS / "fgdpsts.toml")
+    asm = assemble(t)
+    r = simulate(t, progress=False)
+    return t, asm, r, load_sharing(r, asm)
+
+
+def symmetric_sharing(path, **extra):
+    t = load_model(path, {**SYMMETRIC, **extra})
+    asm = assemble(t)
+    return {n: p.mean_global for n, p in load_sharing(simulate(t, progress=False), asm).pairs.items()}
+
+
+def test_symmetric_machine_with_floating_pinions_shares_load_equally(reference_model_path):
+    # frictionless splines: each pinion floats until its two branches carry equal loads
+    omega = symmetric_sharing(reference_model_path, **{"spline.O4.friction_coefficient": 0.0,
+                                                       "spline.O5.friction_coefficient": 0.0})
+    for name, value in omega.items():
+        assert value == pytest.approx(1.0, abs=1e-3), name  # issue: every branch 1 within 1e-3
+
+
+def test_symmetric_machine_paths_are_images_of_each_other(reference_model_path):
+    # with spline friction the pinions stick (the radial imbalance of their idler loops, ~1 kN, stays far below
+    # the friction limit tau_0 F_N = 23.8 kN), so only the two power paths are images of each other
+    omega = symmetric_sharing(reference_model_path)
+    assert omega["12"] == pytest.approx(1.0, abs=1e-3) and omega["13"] == pytest.approx(1.0, abs=1e-3)
+    for a, b in (("46", "58"), ("47", "59"), ("610", "810"), ("710", "910")):
+        assert omega[a] == pytest.approx(omega[b], abs=1e-3), (a, b)
+
+
+def test_mean_torques_balance_through_every_ratio(baseline):
+    t, asm, r, ls = baseline
+    t_in = t.operating.input_torque
+    torque = {n: p.mean_torque for n, p in ls.pairs.items()}
+    # steady state: the mean of every inertia torque vanishes, so the stage-I meshes carry T_in ...
+    assert torque["12"] + torque["13"] == pytest.approx(t_in, rel=5e-3)
+    # ... and the four idler-output meshes T_in (190/29)(51/24) about the idler axes
+    idlers = sum(torque[n] for n in ("610", "710", "810", "910"))
+    assert idlers == pytest.approx(t_in * 190 / 29 * 51 / 24, rel=5e-3)
+
+
+def test_baseline_reports_a_steady_averaging_window(baseline):
+    t, asm, r, ls = baseline
+    # the slowest excitation is O10's eccentricity: one turn is 1 / 2.4817 Hz = 0.4030 s
+    assert ls.window.label == "turn of O10" and ls.window.period == pytest.approx(0.40295, rel=1e-4)
+    assert ls.window.periods == t.solver.averaging_turns
+    assert ls.window.start >= r.info["transient_s"]
+
+
+@pytest.mark.slow
+def test_halving_the_step_leaves_the_baseline_means(baseline):
+    t, asm, r, ls = baseline
+    fine = load_sharing(simulate(t, step=r.info["step_s"] / 2, progress=False), asm)
+    for group in ("I", "II"):
+        assert fine.omega[group] == pytest.approx(ls.omega[group], abs=1e-3)
+
+
+def test_diverging_integration_stops_with_a_stable_step_and_writes_nothing(tmp_path, reference_model_path, capsys):
+    t = load_model(reference_model_path)
+    with pytest.raises(SimulationDiverged, match=r"diverged at t = .* try --step \d"):
+        simulate(t, duration=0.01, step=5e-5, progress=False)
+    out = tmp_path / "run"
+    code = main(["run", str(reference_model_path), "--duration", "0.01", "--step", "5e-5", "--out", str(out),
+                 "--quiet"])
+    assert code == 3 and not out.exists()
+    assert "stable below about" in capsys.readouterr().err
+
+
+def test_cli_run_writes_summary_histories_and_plot(tmp_path, reference_model_path):
+    out, summary = tmp_path / "run", tmp_path / "s.json"
+    code = main(["run", str(reference_model_path), "--duration", "0.06", "--set", "solver.transient_s=0.01",
+                 "--set", "backlash_stage1_um=5", "--out", str(out), "--json", str(summary), "--quiet"])
+    assert code == 0
+    data = json.loads(summary.read_text())
+    for key in ("model", "duration_s", "step_s", "steps", "wall_s", "dlsc", "mean_torque_Nm"):
+        assert key in data
+    for key in ("Omega_I", "Omega_II", "Omega_II_global", "pairs"):
+        assert key in data["dlsc"]
+    for pair in ("12", "13", "610", "710", "810", "910"):
+        assert set(data["dlsc"]["pairs"][pair]) >= {"mean", "peak"}
+    assert data["dlsc"]["Omega_I"] == max(data["dlsc"]["pairs"][p]["mean"] for p in ("12", "13"))
+    # the paper's stage-II convention: each pinion's two branches average to exactly 1
+    pairs = data["dlsc"]["pairs"]
+    assert pairs["610"]["mean"] + pairs["710"]["mean"] == pytest.approx(2.0, abs=1e-12)
+    assert (out / "dlsc.png").stat().st_size > 10_000
+    from fgmbs.results import Results
+
+    saved = Results.load(out / "results.npz")
+    assert saved.info["steps"] == data["steps"]
+    assert np.array_equal(saved.time, saved.time[np.argsort(saved.time)])
+    assert saved.coordinate("O4.x").shape == saved.time.shape
