@@ -13,15 +13,17 @@ def element_series(asm: Assembly, time: np.ndarray, q: np.ndarray, v: np.ndarray
     displacements and shaft torques over time."""
     t = asm.transmission
     out = {}
-    for name in t.meshes:
-        x, _, _ = asm.mesh_state(name, time, q, v)
-        out[f"mesh_deflection.{name}"] = x
-        out[f"mesh_force.{name}"] = asm.mesh_force(name, time, q, v)
+    x, _, _ = asm.mesh_states(time, q, v)
+    force = asm.mesh_forces(time, q, v)
+    for j, name in enumerate(asm.mesh_names):
+        out[f"mesh_deflection.{name}"] = x[:, j]
+        out[f"mesh_force.{name}"] = force[:, j]
+    bearing = asm.bearing_forces(q, v)
     for i, b in enumerate(t.bearings):
-        out[f"bearing_force.{b.gear}"] = np.stack(asm.bearing_forces(i, q, v), axis=-1)
-    for i, s in enumerate(t.splines):
+        out[f"bearing_force.{b.gear}"] = bearing[:, 2 * i:2 * i + 2]
+    for s in t.splines:
         j = asm.start[s.gear]
-        out[f"spline_force.{s.gear}"] = np.stack(asm.spline_forces(i, q, v), axis=-1)
+        out[f"spline_force.{s.gear}"] = np.stack(asm.spline_forces(s.gear, q, v), axis=-1)
         out[f"spline_radius.{s.gear}"] = np.hypot(q[:, j], q[:, j + 1])
     for i, s in enumerate(t.shafts):
         out[f"shaft_torque.{s.name}"] = asm.shaft_torque(i, q, v)

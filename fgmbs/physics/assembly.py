@@ -52,6 +52,22 @@ class Assembly:
     spline_params: dict[str, force_laws.SplineLaw]
     load: np.ndarray  # constant generalised load: input and balancing output torque [N m]
 
+    def __post_init__(self):
+        # every mesh at once: normal deflection = q @ mesh_matrix.T + error, in mesh order
+        t, kin = self.transmission, self.kin
+        self.mesh_names = list(t.meshes)
+        self.mesh_matrix = np.array([self.mesh_vector[n] * kin.meshes[n].cos_beta for n in self.mesh_names])
+        errors = [self.mesh_error[n] for n in self.mesh_names]
+        self._error = tuple(np.array([getattr(e, key) for e in errors]) for key in ("constant", "amplitude", "omega", "phase"))
+        self._mesh_law = tuple(np.array([getattr(t.meshes[n], key) for n in self.mesh_names]) for key in ("damping", "backlash"))
+        self._mesh_cycle = (np.array([kin.meshes[n].mesh_frequency for n in self.mesh_names]),
+                            np.array([t.meshes[n].stiffness_phase for n in self.mesh_names]))
+        self.bearing_index = np.array([self.start[b.gear] + j for b in t.bearings for j in range(2)], dtype=int)
+        self._bearing_law = tuple(np.array([getattr(b, key)[j] if key != "clearance" else b.clearance
+                                            for b in t.bearings for j in range(2)])
+                                  for key in ("stiffness", "damping", "clearance"))
+        self._shaft_damping, self._shaft_stiffness = self._shaft_matrices()
+
     @property
     def n(self) -> int:
         return len(self.dof_names)
@@ -62,35 +78,34 @@ class Assembly:
 
     # ---------------------------------------------------------- element forces
 
-    def mesh_state(self, name: str, t, q, v):
-        """Normal deflection [m], its rate [m/s] and stiffness [N/m] of a mesh;
-        q, v are (..., n) arrays, t matches their leading shape."""
-        mesh, k = self.transmission.meshes[name], self.kin.meshes[name]
-        c = self.mesh_vector[name] * k.cos_beta
-        e = self.mesh_error[name]
-        x = q @ c + e.value(t)
-        x_dot = v @ c + e.rate(t)
-        stiffness = periodic_interp(mesh.stiffness.values, k.mesh_frequency * t + mesh.stiffness_phase)
+    def mesh_states(self, t, q, v):
+        """Normal deflection [m], its rate [m/s] and stiffness [N/m] of every
+        mesh (last axis, in mesh order); q, v are (..., n), t matches their
+        leading shape."""
+        constant, amplitude, omega, phase = self._error
+        t = np.asarray(t, dtype=float)[..., None]
+        angle = omega * t[..., None] + phase
+        x = q @ self.mesh_matrix.T + constant + np.sum(amplitude * np.cos(angle), axis=-1)
+        x_dot = v @ self.mesh_matrix.T - np.sum(amplitude * omega * np.sin(angle), axis=-1)
+        cycles = self._mesh_cycle[0] * t + self._mesh_cycle[1]
+        stiffness = np.stack([periodic_interp(self.transmission.meshes[n].stiffness.values, cycles[..., j])
+                              for j, n in enumerate(self.mesh_names)], axis=-1)
         return x, x_dot, stiffness
 
-    def mesh_force(self, name: str, t, q, v):
-        """Normal mesh force [N]."""
-        mesh = self.transmission.meshes[name]
-        x, x_dot, stiffness = self.mesh_state(name, t, q, v)
-        return force_laws.mesh_force(x, x_dot, stiffness, mesh.damping, mesh.backlash)
+    def mesh_forces(self, t, q, v):
+        """Normal force of every mesh [N] (last axis, in mesh order)."""
+        x, x_dot, stiffness = self.mesh_states(t, q, v)
+        return force_laws.mesh_force(x, x_dot, stiffness, *self._mesh_law)
 
-    def bearing_forces(self, index: int, q, v):
-        """Reactions of bearing `index` along its gear's (a, b) coordinates [N]."""
-        b = self.transmission.bearings[index]
-        i = self.start[b.gear]
-        return tuple(force_laws.bearing_force(q[..., i + j], v[..., i + j], b.stiffness[j], b.damping[j], b.clearance)
-                     for j in range(2))
+    def bearing_forces(self, q, v):
+        """Bearing reactions along every supported coordinate [N] (last axis, in bearing_index order)."""
+        i = self.bearing_index
+        return force_laws.bearing_force(q[..., i], v[..., i], *self._bearing_law)
 
-    def spline_forces(self, index: int, q, v):
-        """Support force on the floating pinion of spline `index` (Fa, Fb) [N]."""
-        s = self.transmission.splines[index]
-        i = self.start[s.gear]
-        return force_laws.spline_force(q[..., i], q[..., i + 1], v[..., i], v[..., i + 1], self.spline_params[s.gear])
+    def spline_forces(self, gear: str, q, v):
+        """Support force on a floating pinion (Fa, Fb) [N]."""
+        i = self.start[gear]
+        return force_laws.spline_force(q[..., i], q[..., i + 1], v[..., i], v[..., i + 1], self.spline_params[gear])
 
     def shaft_torque(self, index: int, q, v):
         """Torque shaft `index` carries from end a to end b [N m]."""
@@ -100,24 +115,12 @@ class Assembly:
 
     def generalised_force(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Sum of all element forces and loads on the coordinates (1-D state)."""
-        f = self.load.copy()
-        for name, vec in self.mesh_vector.items():
-            f -= self.mesh_force(name, t, q, v) * self.kin.meshes[name].cos_beta * vec
-        for i, b in enumerate(self.transmission.bearings):
-            j = self.start[b.gear]
-            fa, fb = self.bearing_forces(i, q, v)
-            f[j] -= fa
-            f[j + 1] -= fb
-        for i, s in enumerate(self.transmission.splines):
+        f = self.load - self.mesh_forces(t, q, v) @ self.mesh_matrix
+        f[self.bearing_index] -= self.bearing_forces(q, v)
+        for s in self.transmission.splines:
             j = self.start[s.gear]
-            fa, fb = self.spline_forces(i, q, v)
-            f[j] += fa
-            f[j + 1] += fb
-        for i, s in enumerate(self.transmission.shafts):
-            torque = self.shaft_torque(i, q, v)
-            f[self.rotation(s.a)] -= torque
-            f[self.rotation(s.b)] += torque
-        return f
+            f[j:j + 2] += self.spline_forces(s.gear, q, v)
+        return f - self._shaft_stiffness @ q - self._shaft_damping @ v
 
     # ---------------------------------------------------------- linear system
 
@@ -145,14 +148,20 @@ class Assembly:
                 i = self.start[s.gear] + j
                 k_mat[i, i] += s.stiffness
                 c_mat[i, i] += s.damping[j] + slope
-        for s in t.shafts:
+        c_shaft, k_shaft = self._shaft_matrices()
+        return np.diag(self.mass), c_mat + c_shaft, k_mat + k_shaft
+
+    def _shaft_matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """Damping and stiffness matrices of the torsional shafts."""
+        c_mat, k_mat = np.zeros((self.n, self.n)), np.zeros((self.n, self.n))
+        for s in self.transmission.shafts:
             ia, ib = self.rotation(s.a), self.rotation(s.b)
             for mat, value in ((k_mat, s.stiffness), (c_mat, s.damping)):
                 mat[ia, ia] += value
                 mat[ib, ib] += value
                 mat[ia, ib] -= value
                 mat[ib, ia] -= value
-        return np.diag(self.mass), c_mat, k_mat
+        return c_mat, k_mat
 
     def static_state(self) -> np.ndarray:
         """Deflection under the nominal load with every mesh on its drive flank

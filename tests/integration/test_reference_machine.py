@@ -81,12 +81,33 @@ def test_baseline_reports_a_steady_averaging_window(baseline):
     assert ls.window.start >= r.info["transient_s"]
 
 
+def test_halving_the_step_leaves_the_means_while_the_teeth_stay_in_contact(reference_model_path):
+    # 5 um errors: every mesh keeps contact (min force > 0), the forced response is smooth and the means converge
+    t = load_model(reference_model_path, {"installation_error_um": 5.0, "eccentricity_error_um": 5.0})
+    asm = assemble(t)
+    coarse = load_sharing(simulate(t, progress=False), asm)
+    assert min(p.minimum_force_ratio for p in coarse.pairs.values()) > 0.3
+    fine = load_sharing(simulate(t, step=coarse_step(t) / 2, progress=False), asm)
+    for group in ("I", "II"):
+        assert fine.omega[group] == pytest.approx(coarse.omega[group], abs=1e-3)  # issue: below 1e-3
+
+
+def coarse_step(t):
+    from fgmbs.solve import plan
+
+    return plan(assemble(t)).step
+
+
 @pytest.mark.slow
-def test_halving_the_step_leaves_the_baseline_means(baseline):
+def test_halving_the_step_moves_the_baseline_means_only_within_their_spread(baseline):
+    # baseline: 50 um errors make meshes lose contact; the response is then sensitive to tiny perturbations
+    # (spec section 10) and a halved step is such a perturbation. The means must agree within the statistical
+    # spread of their per-turn means (3 standard errors), not to 1e-3: see the closing note of the core issue.
     t, asm, r, ls = baseline
     fine = load_sharing(simulate(t, step=r.info["step_s"] / 2, progress=False), asm)
-    for group in ("I", "II"):
-        assert fine.omega[group] == pytest.approx(ls.omega[group], abs=1e-3)
+    for name, pair in ls.pairs.items():
+        spread = np.hypot(pair.spread, fine.pairs[name].spread)
+        assert abs(fine.pairs[name].mean - pair.mean) <= 3 * spread, name
 
 
 def test_diverging_integration_stops_with_a_stable_step_and_writes_nothing(tmp_path, reference_model_path, capsys):

@@ -1,0 +1,32 @@
+"""The Exudyn model against an independent integration of the same lumped
+equations (fgmbs.reference_ode: coefficient vectors instead of Exudyn markers
+and Jacobians, scipy's adaptive RK45 instead of fixed-step RK44)."""
+
+import numpy as np
+import pytest
+
+from fgmbs.load_sharing import load_sharing
+from fgmbs.model import load_model
+from fgmbs.physics.assembly import assemble
+from fgmbs.reference_ode import simulate_reference
+from fgmbs.solve import simulate
+
+
+def test_exudyn_and_scipy_give_the_same_load_sharing(reference_model_path):
+    # 5 um errors keep every mesh in contact, so both integrations follow the same trajectory (with contact
+    # loss the response is too sensitive to compare trajectories, spec section 10); one turn of O1 averaged
+    t = load_model(reference_model_path, {"installation_error_um": 5.0, "eccentricity_error_um": 5.0,
+                                          "solver.transient_s": 0.002})
+    asm = assemble(t)
+    exudyn = simulate(t, duration=0.009, progress=False)
+    scipy = simulate_reference(t, duration=0.009, rtol=1e-7, atol=1e-12)
+    a, b = load_sharing(exudyn, asm), load_sharing(scipy, asm)
+    assert a.window.label == "turn of O1"
+    for name in a.pairs:
+        assert a.pairs[name].mean_global == pytest.approx(b.pairs[name].mean_global, abs=1e-3), name  # issue: 1e-3
+    # and the force histories, sample by sample: RMS difference below 1 % of the nominal share. Not closer: at
+    # the default step RK44 takes only ~3.5 steps per period of the fastest support mode (24 kHz), whose small
+    # share of the forces it does not resolve
+    for name, nominal in asm.kin.nominal_force.items():
+        diff = exudyn[f"mesh_force.{name}"] - scipy[f"mesh_force.{name}"]
+        assert np.sqrt(np.mean(diff**2)) < 0.01 * nominal, name
