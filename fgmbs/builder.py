@@ -3,13 +3,15 @@ system of rigid bodies and connectors with compiled (symbolic) force laws.
 
 Each gear is an Exudyn 2D rigid body whose three coordinates are the gear's
 lateral coordinates (a, b) and its rotation phi (positive in its nominal
-sense of rotation); each rotor is a 1D mass. A mesh is a Cartesian
-spring-damper between one marker on each gear, placed on the line through
-the body origin at distance `lever` along the in-plane normal of the line of
-action: the marker then moves along the line of action by
-w . (a, b) + lever sin(phi), the lumped mesh kinematics of spec section 3 up to
-a cubic term in phi, and Exudyn's marker Jacobian turns the mesh force into the
-lateral forces and the torque lever * F."""
+sense of rotation); each rotor is a 1D mass. A mesh is a force element
+(`ObjectGenericODE2` without mass) on the six coordinates of its two gears:
+its deflection is the linear combination of spec section 3 and its force acts
+back along the same coefficients. A marker-based connector would not do: a
+marker on a body sees the rotation through sin(phi) and cos(phi), and the
+drive train's free rigid-body rotation may wander arbitrarily far, which turns
+the lever arms and feeds the wandering (measured: a run-away after 1.5 s).
+The linear element keeps the rigid-body momentum exactly conserved, as RK4
+conserves every linear invariant."""
 
 from __future__ import annotations
 
@@ -26,11 +28,13 @@ from exudyn.itemInterface import (
     NodeRigidBody2D,
     ObjectConnectorCartesianSpringDamper,
     ObjectConnectorCoordinateSpringDamper,
+    ObjectGenericODE2,
     ObjectGround,
     ObjectMass1D,
     ObjectRigidBody2D,
     SensorNode,
 )
+from exudyn.advancedUtilities import ConvertFunctionToSymbolic
 from exudyn.utilities import CreateSymbolicUserFunction
 
 from fgmbs.physics import force_laws
@@ -78,21 +82,21 @@ def symbolic_periodic_curve(values: np.ndarray, cycles):
     return segment(0, n)
 
 
-def _mesh_law(asm: Assembly, name: str):
-    """Symbolic user function of one mesh connector (a factory closure:
-    CreateSymbolicUserFunction checks the argument count)."""
+def _mesh_law(asm: Assembly, name: str, q, q_t):
+    """Symbolic force of one mesh on the coordinates (driver a, b, phi, driven
+    a, b, phi); q, q_t are the symbolic coordinate vectors it reads."""
     mesh, kin = asm.transmission.meshes[name], asm.kin.meshes[name]
-    w = kin.plane_direction
-    cos_beta, err = kin.cos_beta, asm.mesh_error[name]
+    i, j = asm.start[kin.driver], asm.start[kin.driven]
+    coefficients = [float(c) for c in asm.mesh_matrix[asm.mesh_names.index(name)][[i, i + 1, i + 2, j, j + 1, j + 2]]]
+    err = asm.mesh_error[name]
     values, frequency, phase = mesh.stiffness.values, kin.mesh_frequency, mesh.stiffness_phase
 
-    def law(mbs, t, itemIndex, u, v, k, d, offset):
-        x = -cos_beta * (w[0] * u[0] + w[1] * u[1]) + err.value(t, SymbolicOps)
-        x_dot = -cos_beta * (w[0] * v[0] + w[1] * v[1]) + err.rate(t, SymbolicOps)
+    def law(mbs, t, itemNumber, q_unsized, q_t_unsized):
+        x = sum(c * q[k] for k, c in enumerate(coefficients)) + err.value(t, SymbolicOps)
+        x_dot = sum(c * q_t[k] for k, c in enumerate(coefficients)) + err.rate(t, SymbolicOps)
         stiffness = symbolic_periodic_curve(values, frequency * t + phase)
         force = force_laws.mesh_force(x, x_dot, stiffness, mesh.damping, mesh.backlash, SymbolicOps)
-        # force on the driven marker (marker 1) is -returned = +F cos(beta) w
-        return (-cos_beta * force) * esym.Vector([float(w[0]), float(w[1]), 0.0])
+        return (-force) * esym.Vector(coefficients)  # generalised force -F dx/dq
 
     return law
 
@@ -153,15 +157,8 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray) -> ExudynModel:
         rotation_marker[r.name] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[r.name], coordinate=0))
 
     for name, kin in asm.kin.meshes.items():
-        w = kin.plane_direction
-        normal = np.array([w[1], -w[0], 0.0])  # in-plane normal: w . (e_z x normal) = 1
-        p0, p1 = kin.lever_driver * normal, kin.lever_driven * normal
-        m0 = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body[kin.driver], localPosition=list(p0)))
-        m1 = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body[kin.driven], localPosition=list(p1)))
-        connector = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
-            name=f"mesh {name}", markerNumbers=[m0, m1], stiffness=[0.0] * 3, damping=[0.0] * 3,
-            offset=list(p1 - p0)))
-        _attach(mbs, connector, _mesh_law(asm, name), "ObjectConnectorCartesianSpringDamper", keep)
+        element = mbs.AddObject(ObjectGenericODE2(name=f"mesh {name}", nodeNumbers=[node[kin.driver], node[kin.driven]]))
+        keep.append(_sized_force_function(mbs, element, lambda q, q_t, n=name: _mesh_law(asm, n, q, q_t), 6))
 
     for b in t.bearings:
         for j in range(2):
@@ -194,6 +191,20 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray) -> ExudynModel:
                                                     outputVariableType=exu.OutputVariableType.Coordinates_t))
     mbs.Assemble()
     return ExudynModel(sc, mbs, asm, coordinates, velocities, node, keep)
+
+
+def _sized_force_function(mbs, item, make_law, size: int):
+    """Compile the force user function of an ObjectGenericODE2 with `size`
+    coordinates. Exudyn records such a function with empty coordinate vectors,
+    which cannot be indexed; the law is recorded on vectors of the right size
+    instead, which then take the arguments' place."""
+    q, q_t = esym.Vector("q", [0.0] * size), esym.Vector("q_t", [0.0] * size)
+    recorded = ConvertFunctionToSymbolic(mbs, make_law(q, q_t), "forceUserFunction", item)
+    recorded["argList"][3:5] = [q, q_t]
+    function = esym.UserFunction()
+    function.SetUserFunctionFromDict(mbs, recorded, "forceUserFunction", item, "None")
+    mbs.SetObjectParameter(item, "forceUserFunction", function)
+    return function, q, q_t
 
 
 def _attach(mbs, item, law, type_name: str, keep: list) -> None:

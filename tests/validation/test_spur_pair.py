@@ -73,13 +73,12 @@ def test_backlash_impact_conserves_angular_momentum_and_is_continuous(spur_pair_
     t, asm, r = rattle(spur_pair_path, 0.03)
     x, force = r["mesh_deflection.12"], r["mesh_force.12"]
     assert force.max() > 0, "the gap closed during the run"
-    # momentum of the rigid-body rotation, I1 w1 / r_b1 + I2 w2 / r_b2: the mesh is internal, so it is conserved
+    # momentum of the rigid-body rotation, I1 w1 / r_b1 + I2 w2 / r_b2: the mesh is internal, so it is conserved,
+    # and RK4 conserves linear invariants exactly: only round-off may change it
     k = asm.kin.meshes["12"]
     p = (t.gears["pinion"].inertia * r["v"][:, asm.rotation("pinion")] / k.lever_driver
          + t.gears["gear"].inertia * r["v"][:, asm.rotation("gear")] / k.lever_driven)
-    # up to the marker kinematics' second-order term: the lever of a turned marker is r_b cos(phi)
-    phi = np.abs(r["q"][:, [asm.rotation("pinion"), asm.rotation("gear")]]).max()
-    assert np.abs(p - p[0]).max() <= phi**2 * abs(p[0])
+    assert np.abs(p - p[0]).max() <= 1e-9 * abs(p[0])
     # across contact onset the force grows with the penetration, no jump: |dF| <= k |dx| between samples
     onset = np.flatnonzero(force > 0)[0]
     for i in range(onset - 1, onset + 3):
