@@ -24,5 +24,9 @@ test-slow: $(BIN)/.installed  ## long checks behind the `slow` marker
 bench: $(BIN)/.installed  ## speed of the baseline model against the scipy reference
 	$(BIN)/python scripts/bench.py
 
+lint: $(BIN)/.installed  ## ruff lint and format check
+	$(BIN)/ruff check fgmbs tests scripts
+	$(BIN)/ruff format --check fgmbs tests scripts
+
 clean:
 	rm -rf $(VENV) results .pytest_cache

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 import exudyn as exu
 import numpy as np
+from exudyn.advancedUtilities import ConvertFunctionToSymbolic
 from exudyn.itemInterface import (
     LoadCoordinate,
     MarkerBodyPosition,
@@ -34,7 +35,6 @@ from exudyn.itemInterface import (
     ObjectRigidBody2D,
     SensorNode,
 )
-from exudyn.advancedUtilities import ConvertFunctionToSymbolic
 from exudyn.utilities import CreateSymbolicUserFunction
 
 from fgmbs.physics import force_laws
@@ -144,51 +144,86 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray) -> ExudynModel:
     node, body, rotation_marker = {}, {}, {}
     for g in t.gears.values():
         i = asm.start[g.name]
-        node[g.name] = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0],
-                                                   initialCoordinates=list(q0[i:i + 3]),
-                                                   initialVelocities=list(v0[i:i + 3])))
+        node[g.name] = mbs.AddNode(
+            NodeRigidBody2D(
+                referenceCoordinates=[0.0, 0.0, 0.0],
+                initialCoordinates=list(q0[i : i + 3]),
+                initialVelocities=list(v0[i : i + 3]),
+            )
+        )
         body[g.name] = mbs.AddObject(ObjectRigidBody2D(nodeNumber=node[g.name], mass=g.mass, inertia=g.inertia))
         rotation_marker[g.name] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[g.name], coordinate=2))
     for r in t.rotors.values():
         i = asm.start[r.name]
-        node[r.name] = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[float(q0[i])],
-                                           initialVelocities=[float(v0[i])]))
+        node[r.name] = mbs.AddNode(
+            Node1D(referenceCoordinates=[0.0], initialCoordinates=[float(q0[i])], initialVelocities=[float(v0[i])])
+        )
         mbs.AddObject(ObjectMass1D(nodeNumber=node[r.name], mass=r.inertia))
         rotation_marker[r.name] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[r.name], coordinate=0))
 
     for name, kin in asm.kin.meshes.items():
-        element = mbs.AddObject(ObjectGenericODE2(name=f"mesh {name}", nodeNumbers=[node[kin.driver], node[kin.driven]]))
+        element = mbs.AddObject(
+            ObjectGenericODE2(name=f"mesh {name}", nodeNumbers=[node[kin.driver], node[kin.driven]])
+        )
         keep.append(_sized_force_function(mbs, element, lambda q, q_t, n=name: _mesh_law(asm, n, q, q_t), 6))
 
     for b in t.bearings:
         for j in range(2):
             marker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[b.gear], coordinate=j))
-            connector = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
-                markerNumbers=[ground_coordinate, marker], stiffness=b.stiffness[j], damping=b.damping[j]))
+            connector = mbs.AddObject(
+                ObjectConnectorCoordinateSpringDamper(
+                    markerNumbers=[ground_coordinate, marker], stiffness=b.stiffness[j], damping=b.damping[j]
+                )
+            )
             if b.clearance > 0:  # without clearance the built-in linear law is the same law, compiled
-                _attach(mbs, connector, _bearing_law(b.stiffness[j], b.damping[j], b.clearance),
-                        "ObjectConnectorCoordinateSpringDamper", keep)
+                _attach(
+                    mbs,
+                    connector,
+                    _bearing_law(b.stiffness[j], b.damping[j], b.clearance),
+                    "ObjectConnectorCoordinateSpringDamper",
+                    keep,
+                )
 
     for s in t.splines:
         marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body[s.gear], localPosition=[0.0, 0.0, 0.0]))
-        connector = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
-            name=f"spline {s.gear}", markerNumbers=[ground_point, marker], stiffness=[0.0] * 3, damping=[0.0] * 3))
+        connector = mbs.AddObject(
+            ObjectConnectorCartesianSpringDamper(
+                name=f"spline {s.gear}", markerNumbers=[ground_point, marker], stiffness=[0.0] * 3, damping=[0.0] * 3
+            )
+        )
         _attach(mbs, connector, _spline_law(asm.spline_params[s.gear]), "ObjectConnectorCartesianSpringDamper", keep)
 
     for s in t.shafts:
-        mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
-            name=f"shaft {s.name}", markerNumbers=[rotation_marker[s.a], rotation_marker[s.b]],
-            stiffness=s.stiffness, damping=s.damping))
+        mbs.AddObject(
+            ObjectConnectorCoordinateSpringDamper(
+                name=f"shaft {s.name}",
+                markerNumbers=[rotation_marker[s.a], rotation_marker[s.b]],
+                stiffness=s.stiffness,
+                damping=s.damping,
+            )
+        )
 
     mbs.AddLoad(LoadCoordinate(markerNumber=rotation_marker[t.operating.input_body], load=t.operating.input_torque))
     mbs.AddLoad(LoadCoordinate(markerNumber=rotation_marker[t.operating.output_body], load=-asm.kin.output_torque))
 
     coordinates, velocities = {}, {}
     for name, n in node.items():
-        coordinates[name] = mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, writeToFile=False,
-                                                     outputVariableType=exu.OutputVariableType.Coordinates))
-        velocities[name] = mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, writeToFile=False,
-                                                    outputVariableType=exu.OutputVariableType.Coordinates_t))
+        coordinates[name] = mbs.AddSensor(
+            SensorNode(
+                nodeNumber=n,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=exu.OutputVariableType.Coordinates,
+            )
+        )
+        velocities[name] = mbs.AddSensor(
+            SensorNode(
+                nodeNumber=n,
+                storeInternal=True,
+                writeToFile=False,
+                outputVariableType=exu.OutputVariableType.Coordinates_t,
+            )
+        )
     mbs.Assemble()
     return ExudynModel(sc, mbs, asm, coordinates, velocities, node, keep)
 

@@ -50,8 +50,13 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("run", help="simulate one model and report its load-sharing coefficients")
     p.add_argument("model", help="model file, e.g. models/fgdpsts.toml")
-    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                   help="a named study knob or a dotted model key (repeatable)")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="a named study knob or a dotted model key (repeatable)",
+    )
     p.add_argument("--duration", type=float, help="simulated time [s] (default: transient + averaging turns)")
     p.add_argument("--step", type=float, help="time step [s] (default: chosen from the linearised model)")
     p.add_argument("--out", help="results folder (default: results/MODEL_NAME)")

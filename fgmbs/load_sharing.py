@@ -48,11 +48,22 @@ class LoadSharing:
         """JSON form: Omega_<group>, Omega_<group>_global, pairs, window."""
         out = {f"Omega_{g}": v for g, v in self.omega.items()}
         out.update({f"Omega_{g}_global": v for g, v in self.omega_global.items()})
-        out["pairs"] = {n: {"mean": p.mean, "peak": p.peak, "spread": p.spread, "mean_global": p.mean_global,
-                            "min_force_ratio": p.minimum_force_ratio} for n, p in self.pairs.items()}
+        out["pairs"] = {
+            n: {
+                "mean": p.mean,
+                "peak": p.peak,
+                "spread": p.spread,
+                "mean_global": p.mean_global,
+                "min_force_ratio": p.minimum_force_ratio,
+            }
+            for n, p in self.pairs.items()
+        }
         out["window_s"] = [self.window.start, self.window.end]
-        out["window_period"] = {"period_s": self.window.period, "excitation": self.window.label,
-                                "periods": self.window.periods}
+        out["window_period"] = {
+            "period_s": self.window.period,
+            "excitation": self.window.label,
+            "periods": self.window.periods,
+        }
         return out
 
 
@@ -64,8 +75,10 @@ def averaging_window(asm: Assembly, end: float, transient: float) -> Window:
         n = int(np.floor(available / period + 1e-9))
         if n >= 1:
             return Window(end - n * period, end, period, label, n)
-    raise ValueError(f"the run ends at {end:.4g} s, before one mesh cycle after the transient of {transient:.4g} s; "
-                     "simulate longer (--duration)")
+    raise ValueError(
+        f"the run ends at {end:.4g} s, before one mesh cycle after the transient of {transient:.4g} s; "
+        "simulate longer (--duration)"
+    )
 
 
 def load_sharing(results: Results, asm: Assembly, window: Window | None = None) -> LoadSharing:
@@ -93,14 +106,19 @@ def load_sharing(results: Results, asm: Assembly, window: Window | None = None) 
         spread = float(per_period.std(ddof=1) / np.sqrt(window.periods)) if window.periods > 1 else float("nan")
         k = asm.kin.meshes[name]
         pairs[name] = PairCoefficient(
-            mean=float(inside_ratio.mean()), peak=float(inside_ratio.max()), spread=spread,
+            mean=float(inside_ratio.mean()),
+            peak=float(inside_ratio.max()),
+            spread=spread,
             minimum_force_ratio=float(force[inside].min() / nominal[name]),
-            mean_global=mean_force[name] / nominal[name], mean_force=mean_force[name],
-            mean_torque=mean_force[name] * k.lever_driver * k.cos_beta)
+            mean_global=mean_force[name] / nominal[name],
+            mean_force=mean_force[name],
+            mean_torque=mean_force[name] * k.lever_driver * k.cos_beta,
+        )
         series[name] = ratio
     omega = {g.name: max(pairs[n].mean for n in g.pairs) for g in asm.transmission.load_sharing}
-    omega_global = {g.name: max(pairs[n].mean_global for n in g.pairs) for g in asm.transmission.load_sharing
-                    if g.sub_groups}
+    omega_global = {
+        g.name: max(pairs[n].mean_global for n in g.pairs) for g in asm.transmission.load_sharing if g.sub_groups
+    }
     return LoadSharing(window, pairs, omega, omega_global, series)
 
 

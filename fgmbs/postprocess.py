@@ -20,7 +20,7 @@ def element_series(asm: Assembly, time: np.ndarray, q: np.ndarray, v: np.ndarray
         out[f"mesh_force.{name}"] = force[:, j]
     bearing = asm.bearing_forces(q, v)
     for i, b in enumerate(t.bearings):
-        out[f"bearing_force.{b.gear}"] = bearing[:, 2 * i:2 * i + 2]
+        out[f"bearing_force.{b.gear}"] = bearing[:, 2 * i : 2 * i + 2]
     for s in t.splines:
         j = asm.start[s.gear]
         out[f"spline_force.{s.gear}"] = np.stack(asm.spline_forces(s.gear, q, v), axis=-1)

@@ -18,8 +18,9 @@ from fgmbs.results import Results
 from fgmbs.solve import plan
 
 
-def simulate_reference(t: Transmission, duration: float | None = None, rtol: float = 1e-8, atol: float = 1e-13,
-                       method: str = "RK45") -> Results:
+def simulate_reference(
+    t: Transmission, duration: float | None = None, rtol: float = 1e-8, atol: float = 1e-13, method: str = "RK45"
+) -> Results:
     """Same start (static state at rest), same sampling times as fgmbs.solve.simulate."""
     asm = assemble(t)
     run = plan(asm, duration)
@@ -38,7 +39,17 @@ def simulate_reference(t: Transmission, duration: float | None = None, rtol: flo
     if not sol.success:
         raise RuntimeError(f"solve_ivp failed: {sol.message}")
     q, v = sol.y[:n].T, sol.y[n:].T
-    info = {"model": t.name, "source": t.source, "content_hash": t.content_hash, "solver": f"solve_ivp {method}",
-            "duration_s": float(samples[-1]), "step_s": run.step, "steps": int(sol.nfev), "wall_s": wall,
-            "transient_s": run.transient, "dof_names": asm.dof_names, "rhs_evaluations": int(sol.nfev)}
+    info = {
+        "model": t.name,
+        "source": t.source,
+        "content_hash": t.content_hash,
+        "solver": f"solve_ivp {method}",
+        "duration_s": float(samples[-1]),
+        "step_s": run.step,
+        "steps": int(sol.nfev),
+        "wall_s": wall,
+        "transient_s": run.transient,
+        "dof_names": asm.dof_names,
+        "rhs_evaluations": int(sol.nfev),
+    }
     return Results(sol.t, {"q": q, "v": v, **element_series(asm, sol.t, q, v)}, info)

@@ -18,9 +18,15 @@ def summary(results: Results, ls: LoadSharing, asm: Assembly) -> dict:
     info = results.info
     mins = {n: p.minimum_force_ratio for n, p in ls.pairs.items()}
     return {
-        "model": info["model"], "source": info["source"], "content_hash": info["content_hash"],
-        "duration_s": info["duration_s"], "step_s": info["step_s"], "step_reason": info["step_reason"],
-        "steps": info["steps"], "wall_s": info["wall_s"], "steps_per_s": info["steps_per_s"],
+        "model": info["model"],
+        "source": info["source"],
+        "content_hash": info["content_hash"],
+        "duration_s": info["duration_s"],
+        "step_s": info["step_s"],
+        "step_reason": info["step_reason"],
+        "steps": info["steps"],
+        "wall_s": info["wall_s"],
+        "steps_per_s": info["steps_per_s"],
         "transient_s": info["transient_s"],
         "dlsc": ls.as_dict(),
         "mean_torque_Nm": {n: p.mean_torque for n, p in ls.pairs.items()},
@@ -43,24 +49,37 @@ def table(data: dict, paper: dict) -> str:
     for name in pairs:
         p = pairs[name]
         r = ref.get(name)
-        rows.append((f"Ω{name}", _fmt(p["mean"]), _fmt(p["spread"]), _fmt(r) if r else "", 
-                     f"{p['mean'] - r:+.4f}" if r else "", _fmt(p["min_force_ratio"], 3)))
+        rows.append(
+            (
+                f"Ω{name}",
+                _fmt(p["mean"]),
+                _fmt(p["spread"]),
+                _fmt(r) if r else "",
+                f"{p['mean'] - r:+.4f}" if r else "",
+                _fmt(p["min_force_ratio"], 3),
+            )
+        )
     for key in sorted(k for k in d if k.startswith("Omega_")):
         r = paper.get(key)
-        rows.append((key.replace("Omega_", "Ω_"), _fmt(d[key]), "", _fmt(r) if r else "",
-                     f"{d[key] - r:+.4f}" if r else "", ""))
+        rows.append(
+            (key.replace("Omega_", "Ω_"), _fmt(d[key]), "", _fmt(r) if r else "", f"{d[key] - r:+.4f}" if r else "", "")
+        )
     rows.append(("", "", "", "", "", ""))
     rows.append(("mean torque [N·m]", "fgmbs", "", "paper", "difference", ""))
     for name, value in data["mean_torque_Nm"].items():
         r = ref_torque.get(name)
-        rows.append((f"T{name}", f"{value:.1f}", "", f"{r:.1f}" if r else "", f"{(value - r) / r:+.2%}" if r else "", ""))
+        rows.append(
+            (f"T{name}", f"{value:.1f}", "", f"{r:.1f}" if r else "", f"{(value - r) / r:+.2%}" if r else "", "")
+        )
     widths = [max(len(str(row[i])) for row in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip() for row in rows]
     w = data["dlsc"]["window_s"]
     per = data["dlsc"]["window_period"]
-    lines.append(f"\naveraged over {w[0]:.4f}–{w[1]:.4f} s: {per['periods']} × {per['period_s']:.4f} s "
-                 f"({per['excitation']}); step {data['step_s']:.3g} s ({data['step_reason']}), "
-                 f"{data['steps']} steps in {data['wall_s']:.1f} s wall ({data['steps_per_s']:.0f} steps/s)")
+    lines.append(
+        f"\naveraged over {w[0]:.4f}–{w[1]:.4f} s: {per['periods']} × {per['period_s']:.4f} s "
+        f"({per['excitation']}); step {data['step_s']:.3g} s ({data['step_reason']}), "
+        f"{data['steps']} steps in {data['wall_s']:.1f} s wall ({data['steps_per_s']:.0f} steps/s)"
+    )
     return "\n".join(lines)
 
 

@@ -36,12 +36,16 @@ class Results:
     def save(self, path: str | Path) -> Path:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(path, time=self.time, info=np.array(json.dumps(self.info, default=float)),
-                            **{f"series:{k}": v for k, v in self.series.items()})
+        np.savez_compressed(
+            path,
+            time=self.time,
+            info=np.array(json.dumps(self.info, default=float)),
+            **{f"series:{k}": v for k, v in self.series.items()},
+        )
         return path
 
     @classmethod
-    def load(cls, path: str | Path) -> "Results":
+    def load(cls, path: str | Path) -> Results:
         with np.load(path) as data:
             series = {k.split(":", 1)[1]: data[k] for k in data.files if k.startswith("series:")}
             return cls(data["time"], series, json.loads(str(data["info"])))

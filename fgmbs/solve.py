@@ -50,9 +50,14 @@ def plan(asm: Assembly, duration: float | None = None, step: float | None = None
     return RunPlan(h, reason, choice.stable_step, total, min(transient, total / 2), steps)
 
 
-def simulate(t: Transmission, duration: float | None = None, step: float | None = None,
-             progress: bool = True, solver: str = "RK44",
-             initial: tuple[np.ndarray, np.ndarray] | None = None) -> Results:
+def simulate(
+    t: Transmission,
+    duration: float | None = None,
+    step: float | None = None,
+    progress: bool = True,
+    solver: str = "RK44",
+    initial: tuple[np.ndarray, np.ndarray] | None = None,
+) -> Results:
     """Simulate a transmission, from `initial` = (coordinates, velocities) in
     Assembly order or, by default, from its static state under load at rest."""
     asm = assemble(t)
@@ -97,11 +102,16 @@ def simulate(t: Transmission, duration: float | None = None, step: float | None 
 
     mbs.SetPreStepUserFunction(monitor)
     started = clock.perf_counter()
+    # Exudyn warns on every run that the mesh elements allocate their result vectors each step; that cost is
+    # measured in scripts/bench.py, the warning would only hide our own output
+    exu.SetWriteToConsole(False)
     try:
         mbs.SolveDynamic(settings, solverType=getattr(exu.DynamicSolverType, solver))
-    except Exception as exc:  # Exudyn reports a failed step as a generic error
+    except RuntimeError as exc:  # Exudyn reports a failed step as a generic RuntimeError
         failure.setdefault("time", float("nan"))
         failure.setdefault("what", f"Exudyn stopped: {exc}")
+    finally:
+        exu.SetWriteToConsole(True)
     wall = clock.perf_counter() - started
     if bar is not None:
         bar.close()
@@ -114,14 +124,25 @@ def simulate(t: Transmission, duration: float | None = None, step: float | None 
             f"{t.source}: the integration diverged at t = {failure['time']:.4g} s ({failure['what']}). "
             f"The step {run.step:.3g} s is likely above the stability limit of this model or the model is "
             f"non-physical; the linearised model is stable below about {run.stable_step / modal.STEP_SAFETY:.3g} s: "
-            f"try --step {run.stable_step / 2:.3g}. No results were written.")
+            f"try --step {run.stable_step / 2:.3g}. No results were written."
+        )
     series = {"q": q, "v": v, **element_series(asm, time, q, v)}
     info = {
-        "model": t.name, "source": t.source, "content_hash": t.content_hash, "solver": solver,
-        "duration_s": run.steps * run.step, "step_s": run.step, "step_reason": run.step_reason,
-        "stable_step_s": run.stable_step, "steps": run.steps, "wall_s": wall, "transient_s": run.transient,
-        "dof_names": asm.dof_names, "nominal_force_N": asm.kin.nominal_force,
-        "steps_per_s": run.steps / wall, "realtime_factor": run.steps * run.step / wall,
+        "model": t.name,
+        "source": t.source,
+        "content_hash": t.content_hash,
+        "solver": solver,
+        "duration_s": run.steps * run.step,
+        "step_s": run.step,
+        "step_reason": run.step_reason,
+        "stable_step_s": run.stable_step,
+        "steps": run.steps,
+        "wall_s": wall,
+        "transient_s": run.transient,
+        "dof_names": asm.dof_names,
+        "nominal_force_N": asm.kin.nominal_force,
+        "steps_per_s": run.steps / wall,
+        "realtime_factor": run.steps * run.step / wall,
     }
     return Results(time, series, info)
 
@@ -140,13 +161,18 @@ def _collect(model, asm: Assembly) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             v = np.zeros((len(time), asm.n))
         i = asm.start[body]
         width = data.shape[1] - 1
-        q[:, i:i + width] = data[:, 1:]
-        v[:, i:i + width] = vel[:, 1:]
+        q[:, i : i + width] = data[:, 1:]
+        v[:, i : i + width] = vel[:, 1:]
     return time, q, v
 
 
 def _progress_bar(duration: float, name: str):
     from tqdm import tqdm
 
-    return tqdm(total=duration, desc=f"simulating {name}", unit="s sim", file=sys.stderr,
-                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}]")
+    return tqdm(
+        total=duration,
+        desc=f"simulating {name}",
+        unit="s sim",
+        file=sys.stderr,
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}]",
+    )

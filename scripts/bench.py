@@ -50,15 +50,21 @@ def main() -> None:
     ref = simulate_reference(t, duration=args.scipy_duration, rtol=1e-8, atol=1e-12)
     scipy_per_sim_s = ref.info["wall_s"] / args.scipy_duration
 
-    print(f"model {t.name}: {len(asm.dof_names)} coordinates, {len(t.meshes)} meshes, step {r.info['step_s']:.4g} s "
-          f"({r.info['step_reason']})")
+    print(
+        f"model {t.name}: {len(asm.dof_names)} coordinates, {len(t.meshes)} meshes, step {r.info['step_s']:.4g} s "
+        f"({r.info['step_reason']})"
+    )
     print(f"Exudyn RK44, {args.duration} s simulated, median of {args.repeat}:")
     print(f"  steps per second (integration only): {statistics.median(rates):,.0f}")
-    print(f"  wall per run (build + integrate + forces): {statistics.median(walls):.2f} s "
-          f"[build {build_wall:.2f} s, integrate {solve_wall:.2f} s, element forces {post_wall:.2f} s]")
+    print(
+        f"  wall per run (build + integrate + forces): {statistics.median(walls):.2f} s "
+        f"[build {build_wall:.2f} s, integrate {solve_wall:.2f} s, element forces {post_wall:.2f} s]"
+    )
     print(f"  simulated seconds per wall second: {1 / exudyn_per_sim_s:.4f}")
-    print(f"scipy solve_ivp RK45 (rtol 1e-8, atol 1e-12), {args.scipy_duration} s simulated: "
-          f"{ref.info['wall_s']:.2f} s wall, {ref.info['rhs_evaluations']:,} right-hand sides")
+    print(
+        f"scipy solve_ivp RK45 (rtol 1e-8, atol 1e-12), {args.scipy_duration} s simulated: "
+        f"{ref.info['wall_s']:.2f} s wall, {ref.info['rhs_evaluations']:,} right-hand sides"
+    )
     print(f"  simulated seconds per wall second: {1 / scipy_per_sim_s:.5f}")
     print(f"ratio Exudyn / scipy speed: {scipy_per_sim_s / exudyn_per_sim_s:.1f}x")
 

@@ -1,17 +1,6 @@
 """Plain description of a transmission and its model-file loader (no Exudyn)."""
 
-from fgmbs.model.transmission import (  # noqa: F401
-    Bearing,
-    Gear,
-    LoadSharingGroup,
-    Mesh,
-    ModelError,
-    Operating,
-    Rotor,
-    Shaft,
-    SolverSettings,
-    Spline,
-    StiffnessCurve,
-    Transmission,
-)
-from fgmbs.model.loader import load_model  # noqa: F401
+from fgmbs.model.loader import load_model
+from fgmbs.model.transmission import ModelError, Transmission
+
+__all__ = ["ModelError", "Transmission", "load_model"]

@@ -13,9 +13,10 @@ import hashlib
 import json
 import math
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -99,14 +100,19 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "teeth": Key("int", 1, check=positive, expect="a positive tooth count"),
         "module_mm": Key("float", units.MM, check=positive, expect="a positive module"),
         "face_width_mm": Key("float", units.MM, check=positive, expect="a positive face width"),
-        "pressure_angle_deg": Key("float", units.DEG, check=lambda v: 0 < v < 45 * units.DEG, expect="between 0 and 45 degrees"),
+        "pressure_angle_deg": Key(
+            "float", units.DEG, check=lambda v: 0 < v < 45 * units.DEG, expect="between 0 and 45 degrees"
+        ),
         "helix_angle_deg": Key("float", units.DEG, 0.0, lambda v: 0 <= v < 45 * units.DEG, "between 0 and 45 degrees"),
         "mass_kg": Key("float", 1.0, check=positive, expect="a positive mass"),
         "inertia_kg_m2": Key("float", 1.0, check=positive, expect="a positive moment of inertia"),
         "centre_mm": Key("vec3", units.MM),
         "axis": Key("str", check=lambda v: v in AXES, expect="one of x, y, z"),
-        "lateral_dofs": Key("strs", check=lambda v: len(v) == 2 and all(a in AXES for a in v) and v[0] != v[1],
-                            expect='two different world axes, e.g. ["x", "y"]'),
+        "lateral_dofs": Key(
+            "strs",
+            check=lambda v: len(v) == 2 and all(a in AXES for a in v) and v[0] != v[1],
+            expect='two different world axes, e.g. ["x", "y"]',
+        ),
         "eccentricity_um": Key("float", units.UM, 0.0, nonneg, "an error amplitude >= 0"),
         "eccentricity_phase_deg": Key("float", units.DEG, 0.0),
         "installation_um": Key("float", units.UM, 0.0, nonneg, "an error amplitude >= 0"),
@@ -126,8 +132,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "stiffness_phase_cycles": Key("float", 1.0, 0.0),
     },
     "stiffness": {
-        "kind": Key("str", check=lambda v: v in ("constant", "rectangular", "table"),
-                    expect="one of constant, rectangular, table"),
+        "kind": Key(
+            "str",
+            check=lambda v: v in ("constant", "rectangular", "table"),
+            expect="one of constant, rectangular, table",
+        ),
         "value_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
         "min_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
         "max_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
@@ -150,7 +159,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "clearance_um": Key("float", units.UM, check=nonneg, expect="a floating range S2 >= 0"),
         "friction_coefficient": Key("float", 1.0, check=nonneg, expect="a friction coefficient >= 0"),
         "spline_radius_mm": Key("float", units.MM, check=positive, expect="a positive radius"),
-        "friction_velocity_mm_per_s": Key("float", units.MM, check=positive, expect="a positive regularisation velocity"),
+        "friction_velocity_mm_per_s": Key(
+            "float", units.MM, check=positive, expect="a positive regularisation velocity"
+        ),
         "friction_damping_N_s_per_m": Key("float", 1.0, check=nonneg, expect="a damping >= 0"),
         "transition_um": Key("float", units.UM, check=positive, expect="a positive transition width"),
     },
@@ -186,7 +197,9 @@ class _Reader:
             self.fail(where, f"expected a table, got {type(raw).__name__}")
         unknown = sorted(set(raw) - set(schema))
         if unknown:
-            self.fail(f"{where} key '{unknown[0]}'", f"unknown key; the keys of [{schema_name}] are: {', '.join(schema)}")
+            self.fail(
+                f"{where} key '{unknown[0]}'", f"unknown key; the keys of [{schema_name}] are: {', '.join(schema)}"
+            )
         out = {}
         for key, spec in schema.items():
             name = _si_name(key)
@@ -200,7 +213,7 @@ class _Reader:
 
     def value(self, v: Any, spec: Key, where: str) -> Any:
         kind = spec.kind
-        is_num = lambda x: isinstance(x, (int, float)) and not isinstance(x, bool)  # noqa: E731
+        is_num = lambda x: isinstance(x, (int, float)) and not isinstance(x, bool)
         if kind == "float":
             if not is_num(v) or not math.isfinite(v):
                 self.fail(where, f"expected a number, got {v!r}")
@@ -220,11 +233,12 @@ class _Reader:
             if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
                 self.fail(where, f"expected a list of text strings, got {v!r}")
         elif kind == "strss":
-            if not isinstance(v, list) or not all(isinstance(g, list) and all(isinstance(x, str) for x in g) for g in v):
+            if not isinstance(v, list) or not all(
+                isinstance(g, list) and all(isinstance(x, str) for x in g) for g in v
+            ):
                 self.fail(where, f"expected a list of lists of text strings, got {v!r}")
-        elif kind == "table":
-            if not isinstance(v, dict):
-                self.fail(where, f"expected a table, got {v!r}")
+        elif kind == "table" and not isinstance(v, dict):
+            self.fail(where, f"expected a table, got {v!r}")
         if spec.check is not None and not spec.check(v):
             shown = v if kind not in ("float", "vec2", "vec3", "floats") else _shown(v, spec.factor)
             self.fail(where, f"expected {spec.expect}, got {shown}")
@@ -233,8 +247,23 @@ class _Reader:
 
 def _si_name(key: str) -> str:
     """Model-file key without its unit suffix: `backlash_um` -> `backlash`."""
-    for suffix in ("_N_per_mm", "_N_per_m", "_N_s_per_m", "_Nm_per_rad", "_Nm_s_per_rad", "_mm_per_s",
-                   "_kg_m2", "_kg", "_mm", "_um", "_deg", "_rpm", "_W", "_s", "_cycles"):
+    for suffix in (
+        "_N_per_mm",
+        "_N_per_m",
+        "_N_s_per_m",
+        "_Nm_per_rad",
+        "_Nm_s_per_rad",
+        "_mm_per_s",
+        "_kg_m2",
+        "_kg",
+        "_mm",
+        "_um",
+        "_deg",
+        "_rpm",
+        "_W",
+        "_s",
+        "_cycles",
+    ):
         if key.endswith(suffix):
             return key[: -len(suffix)]
     return key
@@ -262,7 +291,9 @@ def _locate(raw: dict, dotted: str, source: str) -> tuple[dict, str]:
     `mesh.12.stiffness.mean_N_per_mm`) and the key's last part."""
     parts = dotted.split(".")
     if parts[0] not in TOP_LEVEL:
-        raise ModelError(f"{source}: key '{dotted}': unknown table '{parts[0]}'; expected one of {', '.join(sorted(TOP_LEVEL))}")
+        raise ModelError(
+            f"{source}: key '{dotted}': unknown table '{parts[0]}'; expected one of {', '.join(sorted(TOP_LEVEL))}"
+        )
     node: Any = raw.setdefault(parts[0], [] if parts[0] in LIST_TABLES else {})
     rest = parts[1:]
     if parts[0] in LIST_TABLES:
@@ -272,7 +303,9 @@ def _locate(raw: dict, dotted: str, source: str) -> tuple[dict, str]:
         matches = [item for item in node if str(item.get(ident)) == rest[0]]
         if not matches:
             names = ", ".join(str(item.get(ident)) for item in node)
-            raise ModelError(f"{source}: key '{dotted}': no [[{parts[0]}]] with {ident} '{rest[0]}'; there are: {names}")
+            raise ModelError(
+                f"{source}: key '{dotted}': no [[{parts[0]}]] with {ident} '{rest[0]}'; there are: {names}"
+            )
         node, rest = matches[0], rest[1:]
     if not rest:
         raise ModelError(f"{source}: key '{dotted}': name a key inside the table")
@@ -306,8 +339,10 @@ def apply_overrides(raw: dict, overrides: dict[str, Any], source: str) -> dict:
             target, key = _locate(raw, name, source)
             target[key] = value
         else:
-            raise ModelError(f"{source}: '{name}' is neither a knob of this model ({', '.join(knobs) or 'none'}) "
-                             "nor a dotted model key such as gear.O1.mass_kg")
+            raise ModelError(
+                f"{source}: '{name}' is neither a knob of this model ({', '.join(knobs) or 'none'}) "
+                "nor a dotted model key such as gear.O1.mass_kg"
+            )
     return raw
 
 
@@ -321,7 +356,9 @@ def load_model(path: str | Path, overrides: dict[str, Any] | None = None) -> Tra
     try:
         text = path.read_text()
     except OSError as exc:
-        raise ModelError(f"{path}: cannot be read ({exc.strerror}); give the path of a model file such as models/fgdpsts.toml") from None
+        raise ModelError(
+            f"{path}: cannot be read ({exc.strerror}); give the path of a model file such as models/fgdpsts.toml"
+        ) from None
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -353,16 +390,32 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
     for i, g in enumerate(items("gear")):
         d = r.table(g, "gear", f"[[gear]] #{i + 1} '{g.get('name', '?') if isinstance(g, dict) else '?'}'")
         gears[d["name"]] = Gear(
-            name=d["name"], kind=d["kind"], teeth=d["teeth"], module=d["module"], face_width=d["face_width"],
-            pressure_angle=d["pressure_angle"], helix_angle=d["helix_angle"], mass=d["mass"], inertia=d["inertia"],
-            centre=np.array(d["centre"]), axis=AXES[d["axis"]], lateral_dofs=tuple(d["lateral_dofs"]),
-            eccentricity=d["eccentricity"], eccentricity_phase=d["eccentricity_phase"],
-            installation=d["installation"], installation_phase=d["installation_phase"])
+            name=d["name"],
+            kind=d["kind"],
+            teeth=d["teeth"],
+            module=d["module"],
+            face_width=d["face_width"],
+            pressure_angle=d["pressure_angle"],
+            helix_angle=d["helix_angle"],
+            mass=d["mass"],
+            inertia=d["inertia"],
+            centre=np.array(d["centre"]),
+            axis=AXES[d["axis"]],
+            lateral_dofs=tuple(d["lateral_dofs"]),
+            eccentricity=d["eccentricity"],
+            eccentricity_phase=d["eccentricity_phase"],
+            installation=d["installation"],
+            installation_phase=d["installation_phase"],
+        )
         if gears[d["name"]].kind == "spur" and d["helix_angle"] != 0:
-            r.fail(f"[[gear]] '{d['name']}' key 'helix_angle_deg'", "a spur gear has helix angle 0; use kind = \"helical\"")
+            r.fail(
+                f"[[gear]] '{d['name']}' key 'helix_angle_deg'", 'a spur gear has helix angle 0; use kind = "helical"'
+            )
         if d["axis"] in d["lateral_dofs"] and d["kind"] != "face":
-            r.fail(f"[[gear]] '{d['name']}' key 'lateral_dofs'", "a cylindrical gear moves laterally across its axis; "
-                   "name the two world axes perpendicular to 'axis'")
+            r.fail(
+                f"[[gear]] '{d['name']}' key 'lateral_dofs'",
+                "a cylindrical gear moves laterally across its axis; name the two world axes perpendicular to 'axis'",
+            )
     rotors = {}
     for i, g in enumerate(items("rotor")):
         d = r.table(g, "rotor", f"[[rotor]] #{i + 1}")
@@ -370,13 +423,16 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
     names = list(gears) + list(rotors)
     duplicates = {n for n in names if names.count(n) > 1}
     if duplicates:
-        r.fail("[[gear]]/[[rotor]] key 'name'", f"body name '{sorted(duplicates)[0]}' is used twice; names must be unique")
+        r.fail("[[gear]]/[[rotor]] key 'name'", f"body name '{min(duplicates)}' is used twice; names must be unique")
 
     def body(name, where, allowed=None):
         pool = allowed if allowed is not None else names
         if name not in pool:
-            r.fail(where, f"names '{name}', which is not a {'gear' if allowed is not None else 'body'} of this model; "
-                   f"expected one of {', '.join(pool)}")
+            r.fail(
+                where,
+                f"names '{name}', which is not a {'gear' if allowed is not None else 'body'} of this model; "
+                f"expected one of {', '.join(pool)}",
+            )
         return name
 
     meshes = {}
@@ -387,25 +443,54 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
         body(d["driven"], f"{where} key 'driven'", list(gears))
         if d["name"] in meshes:
             r.fail(f"{where} key 'name'", "is used twice; mesh names must be unique")
-        meshes[d["name"]] = Mesh(d["name"], d["driver"], d["driven"], d["backlash"],
-                                 _stiffness(r, d["stiffness"], f"{where} table 'stiffness'"),
-                                 d["damping"], d["stiffness_phase"])
+        meshes[d["name"]] = Mesh(
+            d["name"],
+            d["driver"],
+            d["driven"],
+            d["backlash"],
+            _stiffness(r, d["stiffness"], f"{where} table 'stiffness'"),
+            d["damping"],
+            d["stiffness_phase"],
+        )
     bearings = tuple(
-        Bearing(body(d["gear"], f"[[bearing]] #{i + 1} key 'gear'", list(gears)), tuple(d["stiffness"]),
-                tuple(d["damping"]), d["clearance"])
-        for i, d in ((i, r.table(b, "bearing", f"[[bearing]] #{i + 1}")) for i, b in enumerate(items("bearing"))))
+        Bearing(
+            body(d["gear"], f"[[bearing]] #{i + 1} key 'gear'", list(gears)),
+            tuple(d["stiffness"]),
+            tuple(d["damping"]),
+            d["clearance"],
+        )
+        for i, d in ((i, r.table(b, "bearing", f"[[bearing]] #{i + 1}")) for i, b in enumerate(items("bearing")))
+    )
     splines = tuple(
-        Spline(gear=body(d["gear"], f"[[spline]] #{i + 1} key 'gear'", list(gears)), stiffness=d["stiffness"],
-               damping=tuple(d["damping"]), clearance=d["clearance"], friction_coefficient=d["friction_coefficient"],
-               spline_radius=d["spline_radius"], friction_velocity=d["friction_velocity"],
-               friction_damping=d["friction_damping"], transition=d["transition"])
-        for i, d in ((i, r.table(s, "spline", f"[[spline]] #{i + 1}")) for i, s in enumerate(items("spline"))))
+        Spline(
+            gear=body(d["gear"], f"[[spline]] #{i + 1} key 'gear'", list(gears)),
+            stiffness=d["stiffness"],
+            damping=tuple(d["damping"]),
+            clearance=d["clearance"],
+            friction_coefficient=d["friction_coefficient"],
+            spline_radius=d["spline_radius"],
+            friction_velocity=d["friction_velocity"],
+            friction_damping=d["friction_damping"],
+            transition=d["transition"],
+        )
+        for i, d in ((i, r.table(s, "spline", f"[[spline]] #{i + 1}")) for i, s in enumerate(items("spline")))
+    )
     shafts = tuple(
-        Shaft(d["name"], body(d["a"], f"[[shaft]] '{d['name']}' key 'a'"), body(d["b"], f"[[shaft]] '{d['name']}' key 'b'"),
-              d["stiffness"], d["damping"])
-        for d in (r.table(s, "shaft", f"[[shaft]] #{i + 1}") for i, s in enumerate(items("shaft"))))
-    operating = Operating(body(op["input_body"], "[operating] key 'input_body'"),
-                          body(op["output_body"], "[operating] key 'output_body'"), op["input_power"], op["input_speed"])
+        Shaft(
+            d["name"],
+            body(d["a"], f"[[shaft]] '{d['name']}' key 'a'"),
+            body(d["b"], f"[[shaft]] '{d['name']}' key 'b'"),
+            d["stiffness"],
+            d["damping"],
+        )
+        for d in (r.table(s, "shaft", f"[[shaft]] #{i + 1}") for i, s in enumerate(items("shaft")))
+    )
+    operating = Operating(
+        body(op["input_body"], "[operating] key 'input_body'"),
+        body(op["output_body"], "[operating] key 'output_body'"),
+        op["input_power"],
+        op["input_speed"],
+    )
     groups = []
     for i, g in enumerate(items("load_sharing")):
         d = r.table(g, "load_sharing", f"[[load_sharing]] #{i + 1}")
@@ -415,10 +500,22 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
         groups.append(LoadSharingGroup(d["name"], tuple(d["pairs"]), tuple(tuple(s) for s in d["sub_groups"])))
     _check_knobs(r, raw.get("knobs", {}))
 
-    t = Transmission(name=meta["name"], source=str(path), content_hash=content_hash, gears=gears, rotors=rotors,
-                     meshes=meshes, bearings=bearings, splines=splines, shafts=shafts, operating=operating,
-                     solver=SolverSettings(**solver), load_sharing=tuple(groups), meta=meta,
-                     paper_reference=raw.get("paper", {}))
+    t = Transmission(
+        name=meta["name"],
+        source=str(path),
+        content_hash=content_hash,
+        gears=gears,
+        rotors=rotors,
+        meshes=meshes,
+        bearings=bearings,
+        splines=splines,
+        shafts=shafts,
+        operating=operating,
+        solver=SolverSettings(**solver),
+        load_sharing=tuple(groups),
+        meta=meta,
+        paper_reference=raw.get("paper", {}),
+    )
     _check_topology(r, t)
     return t
 
@@ -434,8 +531,11 @@ def _stiffness(r: _Reader, raw: dict, where: str) -> StiffnessCurve:
     if d["kind"] == "table":
         return StiffnessCurve(np.array(d["values"]), d["source"] or "table")
     if not d["min"] <= d["mean"] <= d["max"]:
-        r.fail(where, f"expected min_N_per_mm <= mean_N_per_mm <= max_N_per_mm, got "
-               f"{d['min'] / 1e3:g} <= {d['mean'] / 1e3:g} <= {d['max'] / 1e3:g}")
+        r.fail(
+            where,
+            f"expected min_N_per_mm <= mean_N_per_mm <= max_N_per_mm, got "
+            f"{d['min'] / 1e3:g} <= {d['mean'] / 1e3:g} <= {d['max'] / 1e3:g}",
+        )
     values = rectangular_curve(d["min"], d["max"], d["mean"], d["samples"], d["edge_fraction"])
     return StiffnessCurve(values, d["source"] or "rectangular")
 
@@ -444,8 +544,12 @@ def _check_knobs(r: _Reader, knobs: Any) -> None:
     if not isinstance(knobs, dict):
         r.fail("[knobs]", "expected a table of knobs")
     for name, knob in knobs.items():
-        if not isinstance(knob, dict) or not isinstance(knob.get("keys"), list) or knob.get("mode", "set") not in ("set", "scale"):
-            r.fail(f"[knobs.{name}]", "expected keys = [dotted model keys] and mode = \"set\" or \"scale\"")
+        if (
+            not isinstance(knob, dict)
+            or not isinstance(knob.get("keys"), list)
+            or knob.get("mode", "set") not in ("set", "scale")
+        ):
+            r.fail(f"[knobs.{name}]", 'expected keys = [dotted model keys] and mode = "set" or "scale"')
 
 
 def _check_topology(r: _Reader, t: Transmission) -> None:
@@ -461,8 +565,11 @@ def _check_topology(r: _Reader, t: Transmission) -> None:
     for gear in t.gears:
         n = supported.count(gear)
         if n != 1:
-            r.fail(f"[[gear]] '{gear}'", f"has {n} lateral supports; give it exactly one [[bearing]] or [[spline]] "
-                   "(a gear with no path to ground cannot carry load)")
+            r.fail(
+                f"[[gear]] '{gear}'",
+                f"has {n} lateral supports; give it exactly one [[bearing]] or [[spline]] "
+                "(a gear with no path to ground cannot carry load)",
+            )
     links = [(m.driver, m.driven) for m in t.meshes.values()] + [(s.a, s.b) for s in t.shafts]
     reached, frontier = {t.operating.input_body}, [t.operating.input_body]
     while frontier:
@@ -474,8 +581,11 @@ def _check_topology(r: _Reader, t: Transmission) -> None:
                     frontier.append(y)
     for name in t.bodies:
         if name not in reached:
-            r.fail(f"body '{name}'", f"is not connected to the input body '{t.operating.input_body}' by any mesh or "
-                   "shaft; connect it or remove it")
+            r.fail(
+                f"body '{name}'",
+                f"is not connected to the input body '{t.operating.input_body}' by any mesh or "
+                "shaft; connect it or remove it",
+            )
     for s in t.shafts:
         axes = [t.gears[n].axis for n in (s.a, s.b) if n in t.gears]
         if len(axes) == 2 and abs(abs(axes[0] @ axes[1]) - 1) > 1e-9:

@@ -33,9 +33,18 @@ def spline_parameters(spline: Spline, kin: Kinematics) -> force_laws.SplineLaw:
     normal_force = kin.nominal_torque[spline.gear] / spline.spline_radius
     friction = spline.friction_coefficient * normal_force
     s1 = min(friction / spline.stiffness, spline.clearance)
-    return force_laws.SplineLaw(spline.stiffness, spline.damping[0], spline.damping[1], s1, spline.clearance,
-                                friction, spline.friction_velocity, spline.friction_damping,
-                                min(spline.transition, max(s1, 1e-9)), spline.transition)
+    return force_laws.SplineLaw(
+        spline.stiffness,
+        spline.damping[0],
+        spline.damping[1],
+        s1,
+        spline.clearance,
+        friction,
+        spline.friction_velocity,
+        spline.friction_damping,
+        min(spline.transition, max(s1, 1e-9)),
+        spline.transition,
+    )
 
 
 @dataclass
@@ -58,14 +67,21 @@ class Assembly:
         self.mesh_names = list(t.meshes)
         self.mesh_matrix = np.array([self.mesh_vector[n] * kin.meshes[n].cos_beta for n in self.mesh_names])
         errors = [self.mesh_error[n] for n in self.mesh_names]
-        self._error = tuple(np.array([getattr(e, key) for e in errors]) for key in ("constant", "amplitude", "omega", "phase"))
-        self._mesh_law = tuple(np.array([getattr(t.meshes[n], key) for n in self.mesh_names]) for key in ("damping", "backlash"))
-        self._mesh_cycle = (np.array([kin.meshes[n].mesh_frequency for n in self.mesh_names]),
-                            np.array([t.meshes[n].stiffness_phase for n in self.mesh_names]))
+        self._error = tuple(
+            np.array([getattr(e, key) for e in errors]) for key in ("constant", "amplitude", "omega", "phase")
+        )
+        self._mesh_law = tuple(
+            np.array([getattr(t.meshes[n], key) for n in self.mesh_names]) for key in ("damping", "backlash")
+        )
+        self._mesh_cycle = (
+            np.array([kin.meshes[n].mesh_frequency for n in self.mesh_names]),
+            np.array([t.meshes[n].stiffness_phase for n in self.mesh_names]),
+        )
         self.bearing_index = np.array([self.start[b.gear] + j for b in t.bearings for j in range(2)], dtype=int)
-        self._bearing_law = tuple(np.array([getattr(b, key)[j] if key != "clearance" else b.clearance
-                                            for b in t.bearings for j in range(2)])
-                                  for key in ("stiffness", "damping", "clearance"))
+        self._bearing_law = tuple(
+            np.array([getattr(b, key)[j] if key != "clearance" else b.clearance for b in t.bearings for j in range(2)])
+            for key in ("stiffness", "damping", "clearance")
+        )
         self._shaft_damping, self._shaft_stiffness = self._shaft_matrices()
 
     @property
@@ -88,8 +104,13 @@ class Assembly:
         x = q @ self.mesh_matrix.T + constant + np.sum(amplitude * np.cos(angle), axis=-1)
         x_dot = v @ self.mesh_matrix.T - np.sum(amplitude * omega * np.sin(angle), axis=-1)
         cycles = self._mesh_cycle[0] * t + self._mesh_cycle[1]
-        stiffness = np.stack([periodic_interp(self.transmission.meshes[n].stiffness.values, cycles[..., j])
-                              for j, n in enumerate(self.mesh_names)], axis=-1)
+        stiffness = np.stack(
+            [
+                periodic_interp(self.transmission.meshes[n].stiffness.values, cycles[..., j])
+                for j, n in enumerate(self.mesh_names)
+            ],
+            axis=-1,
+        )
         return x, x_dot, stiffness
 
     def mesh_forces(self, t, q, v):
@@ -119,7 +140,7 @@ class Assembly:
         f[self.bearing_index] -= self.bearing_forces(q, v)
         for s in self.transmission.splines:
             j = self.start[s.gear]
-            f[j:j + 2] += self.spline_forces(s.gear, q, v)
+            f[j : j + 2] += self.spline_forces(s.gear, q, v)
         return f - self._shaft_stiffness @ q - self._shaft_damping @ v
 
     # ---------------------------------------------------------- linear system
@@ -202,14 +223,22 @@ def assemble(t: Transmission, kin: Kinematics | None = None) -> Assembly:
     for name, k in kin.meshes.items():
         vec = np.zeros(n)
         i, j = start[k.driver], start[k.driven]
-        vec[i:i + 2] += k.plane_direction
+        vec[i : i + 2] += k.plane_direction
         vec[i + 2] += k.lever_driver
-        vec[j:j + 2] -= k.plane_direction
+        vec[j : j + 2] -= k.plane_direction
         vec[j + 2] -= k.lever_driven
         vectors[name] = vec
-    asm = Assembly(t, kin, dof_names, start, np.array(mass), vectors,
-                   {name: mesh_error(t, kin, name) for name in t.meshes},
-                   {s.gear: spline_parameters(s, kin) for s in t.splines}, np.zeros(n))
+    asm = Assembly(
+        t,
+        kin,
+        dof_names,
+        start,
+        np.array(mass),
+        vectors,
+        {name: mesh_error(t, kin, name) for name in t.meshes},
+        {s.gear: spline_parameters(s, kin) for s in t.splines},
+        np.zeros(n),
+    )
     asm.load[asm.rotation(t.operating.input_body)] += t.operating.input_torque
     asm.load[asm.rotation(t.operating.output_body)] -= kin.output_torque
     return asm

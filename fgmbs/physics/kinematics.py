@@ -59,9 +59,11 @@ def check_mesh_geometry(a: Gear, b: Gear, tolerance: float) -> str | None:
         radial = np.linalg.norm(_perp(d, wheel.axis))
         axial = abs(d @ wheel.axis)
         if abs(radial - wheel.pitch_radius) > tolerance or abs(axial - pinion.pitch_radius) > tolerance:
-            return (f"pinion '{pinion.name}' sits {radial * 1e3:.3f} mm from the axis of '{wheel.name}' and "
-                    f"{axial * 1e3:.3f} mm off its pitch plane; expected {wheel.pitch_radius * 1e3:.3f} mm and "
-                    f"{pinion.pitch_radius * 1e3:.3f} mm (the two pitch radii)")
+            return (
+                f"pinion '{pinion.name}' sits {radial * 1e3:.3f} mm from the axis of '{wheel.name}' and "
+                f"{axial * 1e3:.3f} mm off its pitch plane; expected {wheel.pitch_radius * 1e3:.3f} mm and "
+                f"{pinion.pitch_radius * 1e3:.3f} mm (the two pitch radii)"
+            )
         return None
     if a.kind != b.kind or not np.isclose(a.helix_angle, b.helix_angle):
         return f"'{a.name}' ({a.kind}) and '{b.name}' ({b.kind}) need the same kind and helix angle to mesh"
@@ -71,8 +73,10 @@ def check_mesh_geometry(a: Gear, b: Gear, tolerance: float) -> str | None:
     distance = np.linalg.norm(_perp(d, a.axis))
     expected = a.pitch_radius + b.pitch_radius
     if abs(distance - expected) > tolerance:
-        return (f"centre distance of '{a.name}' and '{b.name}' is {distance * 1e3:.3f} mm but their pitch radii add "
-                f"up to {expected * 1e3:.3f} mm; move a centre (centre_mm) or correct the gear data")
+        return (
+            f"centre distance of '{a.name}' and '{b.name}' is {distance * 1e3:.3f} mm but their pitch radii add "
+            f"up to {expected * 1e3:.3f} mm; move a centre (centre_mm) or correct the gear data"
+        )
     if abs(d @ a.axis) >= (a.face_width + b.face_width) / 2:
         return f"the face widths of '{a.name}' and '{b.name}' do not overlap along the axis"
     return None
@@ -170,15 +174,27 @@ def kinematics(t: Transmission) -> Kinematics:
         n = np.cos(alpha) * tangent + np.sin(alpha) * radial
         w_i, w_j = gi.lateral_axes @ n, gj.lateral_axes @ n
         if not (np.isclose(np.linalg.norm(w_i), 1.0) and np.allclose(w_i, w_j)):
-            raise ModelError(f"{t.source}: [[mesh]] '{m.name}': its line of action {np.round(n, 4).tolist()} does not lie "
-                             f"in the lateral coordinates of both '{gi.name}' {list(gi.lateral_dofs)} and '{gj.name}' "
-                             f"{list(gj.lateral_dofs)}; choose lateral_dofs that span it")
+            raise ModelError(
+                f"{t.source}: [[mesh]] '{m.name}': its line of action {np.round(n, 4).tolist()} does not lie "
+                f"in the lateral coordinates of both '{gi.name}' {list(gi.lateral_dofs)} and '{gj.name}' "
+                f"{list(gj.lateral_dofs)}; choose lateral_dofs that span it"
+            )
         lever_i = float(n @ np.cross(spin[gi.name], p - gi.centre))
         lever_j = float(n @ np.cross(spin[gj.name], p - gj.centre))
         helix = gi.helix_angle if gi.kind != "face" else gj.helix_angle
         meshes[m.name] = MeshKinematics(
-            m.name, m.driver, m.driven, p, n, w_i, lever_i, lever_j, float(np.cos(helix)), alpha,
-            speed[gi.name] * gi.teeth / (2 * np.pi))
+            m.name,
+            m.driver,
+            m.driven,
+            p,
+            n,
+            w_i,
+            lever_i,
+            lever_j,
+            float(np.cos(helix)),
+            alpha,
+            speed[gi.name] * gi.teeth / (2 * np.pi),
+        )
     torque, force = _torque_flow(t, meshes)
     return Kinematics(spin, speed, meshes, torque, force, torque[t.operating.output_body])
 
@@ -208,7 +224,8 @@ def _torque_flow(t: Transmission, meshes: dict[str, MeshKinematics]) -> tuple[di
                     torque[other] = torque[body]
         for body in t.bodies:
             if body not in torque and feeders[body] and all(m.name in force for m in feeders[body]):
-                torque[body] = sum(force[m.name] * meshes[m.name].cos_beta * meshes[m.name].lever_driven
-                                   for m in feeders[body])
+                torque[body] = sum(
+                    force[m.name] * meshes[m.name].cos_beta * meshes[m.name].lever_driven for m in feeders[body]
+                )
                 progress = True
     return torque, force

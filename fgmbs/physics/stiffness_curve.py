@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 
-def rectangular_curve(k_min: float, k_max: float, k_mean: float, samples: int = 64,
-                      edge_fraction: float = 0.05) -> np.ndarray:
+def rectangular_curve(
+    k_min: float, k_max: float, k_mean: float, samples: int = 64, edge_fraction: float = 0.05
+) -> np.ndarray:
     """Two-level mesh stiffness of alternating single and double tooth contact
     [N/m], sampled at `samples` equally spaced positions of one cycle.
 

@@ -18,14 +18,20 @@ SYMMETRIC = {
     # the two branches of each pinion are images of each other (O5's branch is O4's turned about O10's axis by
     # 63.9 degrees). A per-coordinate clearance is a square dead zone, which that turn does not map onto itself,
     # so the stage-II clearances are zero here.
-    "installation_error_um": 0.0, "eccentricity_error_um": 0.0, "support_clearance_stage2_um": 0.0,
-    "shaft.35.stiffness_Nm_per_rad": 4.82e6, "shaft.35.damping_Nm_s_per_rad": 21.2,
+    "installation_error_um": 0.0,
+    "eccentricity_error_um": 0.0,
+    "support_clearance_stage2_um": 0.0,
+    "shaft.35.stiffness_Nm_per_rad": 4.82e6,
+    "shaft.35.damping_Nm_s_per_rad": 21.2,
     "spline.O5.stiffness_N_per_m": 2.12e11,
-    "spline.O4.damping_N_s_per_m": [3.19e4, 3.19e4], "spline.O5.damping_N_s_per_m": [3.19e4, 3.19e4],
+    "spline.O4.damping_N_s_per_m": [3.19e4, 3.19e4],
+    "spline.O5.damping_N_s_per_m": [3.19e4, 3.19e4],
     **{f"bearing.{g}.stiffness_N_per_m": [2.09e11, 2.09e11] for g in ("O6", "O7", "O8", "O9")},
     **{f"bearing.{g}.damping_N_s_per_m": [1.96e4, 1.96e4] for g in ("O6", "O7", "O8", "O9")},
-    "bearing.O10.stiffness_N_per_m": [5.12e12, 5.12e12], "bearing.O10.damping_N_s_per_m": [9.16e5, 9.16e5],
-    "solver.transient_s": 0.2, "solver.duration_s": 0.25,
+    "bearing.O10.stiffness_N_per_m": [5.12e12, 5.12e12],
+    "bearing.O10.damping_N_s_per_m": [9.16e5, 9.16e5],
+    "solver.transient_s": 0.2,
+    "solver.duration_s": 0.25,
 }
 
 
@@ -47,8 +53,9 @@ def symmetric_sharing(path, **extra):
 
 def test_symmetric_machine_with_floating_pinions_shares_load_equally(reference_model_path):
     # frictionless splines: each pinion floats until its two branches carry equal loads
-    omega = symmetric_sharing(reference_model_path, **{"spline.O4.friction_coefficient": 0.0,
-                                                       "spline.O5.friction_coefficient": 0.0})
+    omega = symmetric_sharing(
+        reference_model_path, **{"spline.O4.friction_coefficient": 0.0, "spline.O5.friction_coefficient": 0.0}
+    )
     for name, value in omega.items():
         assert value == pytest.approx(1.0, abs=1e-3), name  # issue: every branch 1 within 1e-3
 
@@ -63,7 +70,7 @@ def test_symmetric_machine_paths_are_images_of_each_other(reference_model_path):
 
 
 def test_mean_torques_balance_through_every_ratio(baseline):
-    t, asm, r, ls = baseline
+    t, _, _, ls = baseline
     t_in = t.operating.input_torque
     torque = {n: p.mean_torque for n, p in ls.pairs.items()}
     # steady state: the mean of every inertia torque vanishes, so the stage-I meshes carry T_in ...
@@ -74,7 +81,7 @@ def test_mean_torques_balance_through_every_ratio(baseline):
 
 
 def test_baseline_reports_a_steady_averaging_window(baseline):
-    t, asm, r, ls = baseline
+    t, _, r, ls = baseline
     # the slowest excitation is O10's eccentricity: one turn is 1 / 2.4817 Hz = 0.4030 s
     assert ls.window.label == "turn of O10" and ls.window.period == pytest.approx(0.40295, rel=1e-4)
     assert ls.window.periods == t.solver.averaging_turns
@@ -115,16 +122,32 @@ def test_diverging_integration_stops_with_a_stable_step_and_writes_nothing(tmp_p
     with pytest.raises(SimulationDiverged, match=r"diverged at t = .* try --step \d"):
         simulate(t, duration=0.01, step=5e-5, progress=False)
     out = tmp_path / "run"
-    code = main(["run", str(reference_model_path), "--duration", "0.01", "--step", "5e-5", "--out", str(out),
-                 "--quiet"])
+    code = main(
+        ["run", str(reference_model_path), "--duration", "0.01", "--step", "5e-5", "--out", str(out), "--quiet"]
+    )
     assert code == 3 and not out.exists()
     assert "stable below about" in capsys.readouterr().err
 
 
 def test_cli_run_writes_summary_histories_and_plot(tmp_path, reference_model_path):
     out, summary = tmp_path / "run", tmp_path / "s.json"
-    code = main(["run", str(reference_model_path), "--duration", "0.06", "--set", "solver.transient_s=0.01",
-                 "--set", "backlash_stage1_um=5", "--out", str(out), "--json", str(summary), "--quiet"])
+    code = main(
+        [
+            "run",
+            str(reference_model_path),
+            "--duration",
+            "0.06",
+            "--set",
+            "solver.transient_s=0.01",
+            "--set",
+            "backlash_stage1_um=5",
+            "--out",
+            str(out),
+            "--json",
+            str(summary),
+            "--quiet",
+        ]
+    )
     assert code == 0
     data = json.loads(summary.read_text())
     for key in ("model", "duration_s", "step_s", "steps", "wall_s", "dlsc", "mean_torque_Nm"):

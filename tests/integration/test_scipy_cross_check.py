@@ -15,8 +15,9 @@ from fgmbs.solve import simulate
 def test_exudyn_and_scipy_give_the_same_load_sharing(reference_model_path):
     # 5 um errors keep every mesh in contact, so both integrations follow the same trajectory (with contact
     # loss the response is too sensitive to compare trajectories, spec section 10); one turn of O1 averaged
-    t = load_model(reference_model_path, {"installation_error_um": 5.0, "eccentricity_error_um": 5.0,
-                                          "solver.transient_s": 0.002})
+    t = load_model(
+        reference_model_path, {"installation_error_um": 5.0, "eccentricity_error_um": 5.0, "solver.transient_s": 0.002}
+    )
     asm = assemble(t)
     exudyn = simulate(t, duration=0.009, progress=False)
     scipy = simulate_reference(t, duration=0.009, rtol=1e-7, atol=1e-12)

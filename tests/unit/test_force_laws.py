@@ -69,8 +69,14 @@ def test_spline_law_is_continuous_across_its_zones():
 def test_spline_beyond_s2_is_elastic_on_the_excess():
     law = SPLINE
     fx, _ = force_laws.spline_force(70e-6, 0.0, 1.0, 0.0, law)  # fast outward sliding: friction saturated
-    expected = -(law.stiffness * (70e-6 - law.clearance) + law.friction * np.tanh(1.0 / law.friction_velocity)
-                 + law.friction_damping * 1.0) - law.damping_x * 1.0
+    expected = (
+        -(
+            law.stiffness * (70e-6 - law.clearance)
+            + law.friction * np.tanh(1.0 / law.friction_velocity)
+            + law.friction_damping * 1.0
+        )
+        - law.damping_x * 1.0
+    )
     assert fx == pytest.approx(expected, rel=1e-9)
 
 

@@ -21,23 +21,35 @@ def broken(tmp_path, source, old, new, count=1):
 CASES = [
     # (replace this, with this, the message must contain these)
     ("mass_kg = 12.67", "mass_kg = -12.67", ["'mass_kg'", "expected a positive mass", "-12.67"]),
-    ("mass_kg = 12.67", "mass_kg = \"heavy\"", ["'mass_kg'", "expected a number"]),
+    ("mass_kg = 12.67", 'mass_kg = "heavy"', ["'mass_kg'", "expected a number"]),
     ("mass_kg = 12.67", "masss_kg = 12.67", ["'masss_kg'", "unknown key"]),
     ("mass_kg = 12.67\n", "", ["'mass_kg'", "missing"]),
     ("teeth = 29", "teeth = 29.5", ["'teeth'", "whole number"]),
-    ("stiffness_N_per_m = [2.86e11, 2.86e11]", "stiffness_N_per_m = [-2.86e11, 2.86e11]",
-     ["'stiffness_N_per_m'", "two positive stiffnesses"]),
+    (
+        "stiffness_N_per_m = [2.86e11, 2.86e11]",
+        "stiffness_N_per_m = [-2.86e11, 2.86e11]",
+        ["'stiffness_N_per_m'", "two positive stiffnesses"],
+    ),
     ("stiffness_Nm_per_rad = 4.82e6", "stiffness_Nm_per_rad = -4.82e6", ["'stiffness_Nm_per_rad'", "positive"]),
-    ("clearance_um = 10.0                      # baseline", "clearance_um = -10.0  # baseline",
-     ["'clearance_um'", "clearance >= 0"]),
+    (
+        "clearance_um = 10.0                      # baseline",
+        "clearance_um = -10.0  # baseline",
+        ["'clearance_um'", "clearance >= 0"],
+    ),
     ("backlash_um = 10.0           # baseline", "backlash_um = -1.0  # baseline", ["'backlash_um'", ">= 0"]),
     ('driven = "O2"', 'driven = "O22"', ["'driven'", "'O22'", "not a gear of this model"]),
-    ("centre_mm = [-151.1442, 83.4147, -400.0]", "centre_mm = [-150.0, 83.4147, -400.0]",
-     ["[[mesh]] '46'", "centre distance", "157.719"]),
+    (
+        "centre_mm = [-151.1442, 83.4147, -400.0]",
+        "centre_mm = [-150.0, 83.4147, -400.0]",
+        ["[[mesh]] '46'", "centre distance", "157.719"],
+    ),
     ("centre_mm = [-285.0, 0.0, 43.5]", "centre_mm = [-280.0, 0.0, 43.5]", ["[[mesh]] '12'", "285.000 mm"]),
     ('[[bearing]]\ngear = "O1"', '[[bearing]]\ngear = "O2"', ["'O1'", "0 lateral supports", "no path to ground"]),
-    ('pressure_angle_deg = 20.0\nmass_kg = 12.67', 'pressure_angle_deg = 60.0\nmass_kg = 12.67',
-     ["'pressure_angle_deg'", "between 0 and 45 degrees"]),
+    (
+        "pressure_angle_deg = 20.0\nmass_kg = 12.67",
+        "pressure_angle_deg = 60.0\nmass_kg = 12.67",
+        ["'pressure_angle_deg'", "between 0 and 45 degrees"],
+    ),
     ('kind = "face"', 'kind = "bevel"', ["'kind'", "one of spur, helical, face"]),
     ('pairs = ["12", "13"]', 'pairs = ["12", "14"]', ["'pairs'", "'14'"]),
     ("[operating]", "[operation]", ["[operation]", "unknown table"]),
@@ -57,10 +69,12 @@ def test_broken_model_file_gives_one_clear_sentence(tmp_path, reference_model_pa
 
 
 def test_gear_connected_to_nothing_is_reported(tmp_path, spur_pair_path):
-    extra = ('[[gear]]\nname = "orphan"\nkind = "spur"\nteeth = 20\nmodule_mm = 3.0\nface_width_mm = 30.0\n'
-             'pressure_angle_deg = 20.0\nmass_kg = 1.0\ninertia_kg_m2 = 1e-3\ncentre_mm = [0.0, 500.0, 0.0]\n'
-             'axis = "z"\nlateral_dofs = ["x", "y"]\n\n[[bearing]]\ngear = "orphan"\n'
-             'stiffness_N_per_m = [1e8, 1e8]\ndamping_N_s_per_m = [0.0, 0.0]\nclearance_um = 0.0\n')
+    extra = (
+        '[[gear]]\nname = "orphan"\nkind = "spur"\nteeth = 20\nmodule_mm = 3.0\nface_width_mm = 30.0\n'
+        "pressure_angle_deg = 20.0\nmass_kg = 1.0\ninertia_kg_m2 = 1e-3\ncentre_mm = [0.0, 500.0, 0.0]\n"
+        'axis = "z"\nlateral_dofs = ["x", "y"]\n\n[[bearing]]\ngear = "orphan"\n'
+        "stiffness_N_per_m = [1e8, 1e8]\ndamping_N_s_per_m = [0.0, 0.0]\nclearance_um = 0.0\n"
+    )
     path = tmp_path / "orphan.toml"
     path.write_text(spur_pair_path.read_text() + "\n" + extra)
     with pytest.raises(ModelError, match=r"body 'orphan': is not connected to the input body 'pinion'"):
@@ -68,7 +82,9 @@ def test_gear_connected_to_nothing_is_reported(tmp_path, spur_pair_path):
 
 
 def test_overrides_are_validated_like_the_file(reference_model_path):
-    with pytest.raises(ModelError, match=r"\[\[spline\]\] #1 key 'clearance_um': expected a floating range S2 >= 0, got -5"):
+    with pytest.raises(
+        ModelError, match=r"\[\[spline\]\] #1 key 'clearance_um': expected a floating range S2 >= 0, got -5"
+    ):
         load_model(reference_model_path, {"spline_clearance_um": -5.0})
     with pytest.raises(ModelError, match=r"'backlash_stage3_um' is neither a knob of this model"):
         load_model(reference_model_path, {"backlash_stage3_um": 1.0})
@@ -78,8 +94,15 @@ def test_overrides_are_validated_like_the_file(reference_model_path):
 
 def test_knobs_map_to_their_model_keys(reference_model_path):
     base = load_model(reference_model_path)
-    t = load_model(reference_model_path, {"backlash_stage1_um": 0.0, "support_stiffness_factor": 0.5,
-                                          "connecting_shaft_torsion_Nm_per_rad": 2e6, "gear.O1.mass_kg": 13.0})
+    t = load_model(
+        reference_model_path,
+        {
+            "backlash_stage1_um": 0.0,
+            "support_stiffness_factor": 0.5,
+            "connecting_shaft_torsion_Nm_per_rad": 2e6,
+            "gear.O1.mass_kg": 13.0,
+        },
+    )
     assert t.meshes["12"].backlash == t.meshes["13"].backlash == 0.0
     assert t.meshes["610"].backlash == base.meshes["610"].backlash
     assert t.bearings[0].stiffness[0] == pytest.approx(0.5 * base.bearings[0].stiffness[0])
@@ -96,7 +119,11 @@ def test_cli_reports_a_model_error_without_traceback(tmp_path, reference_model_p
 
 
 def test_cli_console_script_exits_non_zero(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "fgmbs.cli", "run", str(tmp_path / "missing.toml")],
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "fgmbs.cli", "run", str(tmp_path / "missing.toml")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert result.returncode == 2
     assert "cannot be read" in result.stderr and "Traceback" not in result.stderr

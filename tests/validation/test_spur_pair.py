@@ -60,7 +60,7 @@ def rattle(spur_pair_path, duration):
 
 def test_open_gap_transmits_exactly_zero_force(spur_pair_path):
     # the gap (20 um at 1.41 mm/s) stays open for 14 ms: nothing may pass through the mesh
-    t, asm, r = rattle(spur_pair_path, 0.01)
+    _, asm, r = rattle(spur_pair_path, 0.01)
     assert np.all(np.abs(r["mesh_deflection.12"]) < 20e-6)
     assert np.all(r["mesh_force.12"] == 0.0)
     gear_speed = r["v"][:, asm.rotation("gear")]
@@ -76,8 +76,10 @@ def test_backlash_impact_conserves_angular_momentum_and_is_continuous(spur_pair_
     # momentum of the rigid-body rotation, I1 w1 / r_b1 + I2 w2 / r_b2: the mesh is internal, so it is conserved,
     # and RK4 conserves linear invariants exactly: only round-off may change it
     k = asm.kin.meshes["12"]
-    p = (t.gears["pinion"].inertia * r["v"][:, asm.rotation("pinion")] / k.lever_driver
-         + t.gears["gear"].inertia * r["v"][:, asm.rotation("gear")] / k.lever_driven)
+    p = (
+        t.gears["pinion"].inertia * r["v"][:, asm.rotation("pinion")] / k.lever_driver
+        + t.gears["gear"].inertia * r["v"][:, asm.rotation("gear")] / k.lever_driven
+    )
     assert np.abs(p - p[0]).max() <= 1e-9 * abs(p[0])
     # across contact onset the force grows with the penetration, no jump: |dF| <= k |dx| between samples
     onset = np.flatnonzero(force > 0)[0]

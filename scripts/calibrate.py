@@ -1,0 +1,86 @@
+"""Calibrate the installation-error phases of the reference machine on its
+baseline case (spec section 8), and print the values to write into
+models/fgdpsts.toml with the record of how they were found.
+
+The phases of the installation errors are unknowns of the paper (spec
+section 5). They are fitted in steps, each a phase (or a pair of phases set
+alike) against the coefficient it mainly steers: O1 for the stage-I split
+12/13 (its reach alone ends above the paper's value), then the face gears
+O2 and O3 together for the rest of it, O6 for pinion O4's split 610/710 and
+O8 for pinion O5's split 810/910. Each step scans its phase over a full turn
+with the phases found before it in place, fits the scan with a two-harmonic
+Fourier series (the coefficients are periodic in the phase) and takes the
+phase where the fit meets the paper's value, or comes closest. The
+combination is checked in one long run. Everything else stays as the model
+file has it. Runs go two at a time (the machine's two cores)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+MODEL = Path(__file__).resolve().parents[1] / "models" / "fgdpsts.toml"
+STEPS = [  # (phase keys set alike, coefficient they steer, paper value)
+    (["gear.O1.installation_phase_deg"], "12", 1.0383),
+    (["gear.O2.installation_phase_deg", "gear.O3.installation_phase_deg"], "12", 1.0383),
+    (["gear.O6.installation_phase_deg"], "610", 0.914),
+    (["gear.O8.installation_phase_deg"], "810", 0.948),
+]
+
+
+def evaluate(overrides: dict) -> dict:
+    """Paper-convention coefficients of one baseline run with `overrides`."""
+    from fgmbs.load_sharing import load_sharing
+    from fgmbs.model import load_model
+    from fgmbs.physics.assembly import assemble
+    from fgmbs.solve import simulate
+
+    t = load_model(MODEL, overrides)
+    ls = load_sharing(simulate(t, progress=False), assemble(t))
+    return {n: (p.mean, p.spread) for n, p in ls.pairs.items()}
+
+
+def fit_phase(phases: np.ndarray, values: np.ndarray, target: float) -> float:
+    """Phase [deg] where a two-harmonic fit of values(phase) meets target, nearest the best scanned point."""
+    rad = np.radians(phases)
+    basis = lambda p: np.stack([np.ones_like(p), np.cos(p), np.sin(p), np.cos(2 * p), np.sin(2 * p)], -1)
+    coef = np.linalg.lstsq(basis(rad), values, rcond=None)[0]
+    fine = np.radians(np.arange(0.0, 360.0, 0.25))
+    miss = np.abs(basis(fine) @ coef - target)
+    return float(np.degrees(fine[np.argmin(miss)]))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--turns", type=int, default=4, help="O10 turns averaged per scan run")
+    parser.add_argument("--check-turns", type=int, default=8, help="O10 turns averaged in the final check")
+    parser.add_argument("--points", type=int, default=8, help="scan points per phase")
+    args = parser.parse_args()
+    scan = np.arange(args.points) * 360.0 / args.points
+    found = {}
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        for keys, pair, target in STEPS:
+            cases = [{"solver.averaging_turns": args.turns, **found, **{k: float(p) for k in keys}} for p in scan]
+            results = list(pool.map(evaluate, cases))
+            values = np.array([r[pair][0] for r in results])
+            phase = fit_phase(scan, values, target)
+            found.update({k: phase for k in keys})
+            print(
+                f"{', '.join(keys)}: Omega{pair} over the scan {dict(zip(scan.tolist(), np.round(values, 4).tolist()))}"
+                f" -> {phase:.2f} deg",
+                flush=True,
+            )
+        check = pool.submit(evaluate, {"solver.averaging_turns": args.check_turns, **found}).result()
+    print(
+        json.dumps(
+            {"phases_deg": found, "check": {n: [round(m, 4), round(s, 4)] for n, (m, s) in check.items()}}, indent=1
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()
