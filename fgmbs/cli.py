@@ -31,6 +31,7 @@ def run(args) -> int:
     results = simulate(model, duration=args.duration, step=args.step, progress=not args.quiet)
     asm = assemble(model)
     ls = load_sharing(results, asm)
+    results.series.update({f"dlsc.{name}": series for name, series in ls.series.items()})
     data = summary(results, ls, asm)
     out = Path(args.out) if args.out else Path("results") / model.name
     out.mkdir(parents=True, exist_ok=True)

@@ -25,6 +25,7 @@ def summary(results: Results, ls: LoadSharing, asm: Assembly) -> dict:
         "step_s": info["step_s"],
         "step_reason": info["step_reason"],
         "steps": info["steps"],
+        "highest_natural_frequency_Hz": info["highest_natural_frequency_Hz"],
         "wall_s": info["wall_s"],
         "steps_per_s": info["steps_per_s"],
         "transient_s": info["transient_s"],
@@ -77,7 +78,8 @@ def table(data: dict, paper: dict) -> str:
     per = data["dlsc"]["window_period"]
     lines.append(
         f"\naveraged over {w[0]:.4f}–{w[1]:.4f} s: {per['periods']} × {per['period_s']:.4f} s "
-        f"({per['excitation']}); step {data['step_s']:.3g} s ({data['step_reason']}), "
+        f"({per['excitation']}); step {data['step_s']:.3g} s ({data['step_reason']}; highest natural "
+        f"frequency {data['highest_natural_frequency_Hz']:.0f} Hz), "
         f"{data['steps']} steps in {data['wall_s']:.1f} s wall ({data['steps_per_s']:.0f} steps/s)"
     )
     return "\n".join(lines)

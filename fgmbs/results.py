@@ -25,23 +25,23 @@ class Results:
     def __getitem__(self, name: str) -> np.ndarray:
         return self.series[name]
 
-    def names(self, prefix: str) -> list[str]:
-        """Item names of one kind of series: names("mesh_force") -> ["12", "13", ...]."""
-        return [k.split(".", 1)[1] for k in self.series if k.startswith(prefix + ".")]
-
     def coordinate(self, dof: str) -> np.ndarray:
         """One coordinate over time, by name ("O4.x", "O10.phi")."""
         return self.series["q"][:, self.info["dof_names"].index(dof)]
 
     def save(self, path: str | Path) -> Path:
+        """Write time [s] in float64 and the series in float32 (7 significant
+        digits, finer than any tolerance of the model), without the velocities
+        `v` and the coefficient series `dlsc.*`, which follow from the rest:
+        a baseline run is then ~100 MB instead of ~300 MB, written in a second."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(
-            path,
-            time=self.time,
-            info=np.array(json.dumps(self.info, default=float)),
-            **{f"series:{k}": v for k, v in self.series.items()},
-        )
+        kept = {
+            f"series:{k}": v.astype(np.float32)
+            for k, v in self.series.items()
+            if k != "v" and not k.startswith("dlsc.")
+        }
+        np.savez(path, time=self.time, info=np.array(json.dumps(self.info, default=float)), **kept)
         return path
 
     @classmethod

@@ -31,6 +31,7 @@ class RunPlan:
     step: float  # [s]
     step_reason: str
     stable_step: float  # [s]
+    highest_frequency: float  # highest natural frequency of the linearised model [Hz]
     duration: float  # [s]
     transient: float  # [s]
     steps: int
@@ -47,7 +48,7 @@ def plan(asm: Assembly, duration: float | None = None, step: float | None = None
     slowest = modal.excitation_periods(asm)[0][0]
     total = duration or s.duration or transient + s.averaging_turns * slowest
     steps = int(np.ceil(total / h - 1e-6))  # never end short of the last averaging period
-    return RunPlan(h, reason, choice.stable_step, total, min(transient, total / 2), steps)
+    return RunPlan(h, reason, choice.stable_step, choice.highest_frequency, total, min(transient, total / 2), steps)
 
 
 def simulate(
@@ -104,14 +105,14 @@ def simulate(
     started = clock.perf_counter()
     # Exudyn warns on every run that the mesh elements allocate their result vectors each step; that cost is
     # measured in scripts/bench.py, the warning would only hide our own output
-    exu.SetWriteToConsole(False)
+    exu.config.printToConsole = False
     try:
         mbs.SolveDynamic(settings, solverType=getattr(exu.DynamicSolverType, solver))
     except RuntimeError as exc:  # Exudyn reports a failed step as a generic RuntimeError
         failure.setdefault("time", float("nan"))
         failure.setdefault("what", f"Exudyn stopped: {exc}")
     finally:
-        exu.SetWriteToConsole(True)
+        exu.config.printToConsole = True
     wall = clock.perf_counter() - started
     if bar is not None:
         bar.close()
@@ -136,6 +137,7 @@ def simulate(
         "step_s": run.step,
         "step_reason": run.step_reason,
         "stable_step_s": run.stable_step,
+        "highest_natural_frequency_Hz": run.highest_frequency,
         "steps": run.steps,
         "wall_s": wall,
         "transient_s": run.transient,

@@ -11,7 +11,8 @@ O8 for pinion O5's split 810/910. Each step scans its phase over a full turn
 with the phases found before it in place, fits the scan with a two-harmonic
 Fourier series (the coefficients are periodic in the phase) and takes the
 phase where the fit meets the paper's value, or comes closest. The
-combination is checked in one long run. Everything else stays as the model
+steps are swept twice, as they interact, and the combination is checked in
+one long run. Everything else stays as the model
 file has it. Runs go two at a time (the machine's two cores)."""
 
 from __future__ import annotations
@@ -44,14 +45,19 @@ def evaluate(overrides: dict) -> dict:
     return {n: (p.mean, p.spread) for n, p in ls.pairs.items()}
 
 
-def fit_phase(phases: np.ndarray, values: np.ndarray, target: float) -> float:
-    """Phase [deg] where a two-harmonic fit of values(phase) meets target, nearest the best scanned point."""
+def fit_phase(phases: np.ndarray, values: np.ndarray, target: float, previous: float | None) -> float:
+    """Phase [deg] where a two-harmonic fit of values(phase) meets the target
+    (of its crossings the one nearest `previous`), or comes closest."""
     rad = np.radians(phases)
     basis = lambda p: np.stack([np.ones_like(p), np.cos(p), np.sin(p), np.cos(2 * p), np.sin(2 * p)], -1)
     coef = np.linalg.lstsq(basis(rad), values, rcond=None)[0]
     fine = np.radians(np.arange(0.0, 360.0, 0.25))
     miss = np.abs(basis(fine) @ coef - target)
-    return float(np.degrees(fine[np.argmin(miss)]))
+    crossings = fine[miss < 1e-3]
+    if previous is None or not len(crossings):
+        return float(np.degrees(fine[np.argmin(miss)]))
+    distance = np.abs(np.angle(np.exp(1j * (crossings - np.radians(previous)))))
+    return float(np.degrees(crossings[np.argmin(distance)]))
 
 
 def main() -> None:
@@ -59,15 +65,16 @@ def main() -> None:
     parser.add_argument("--turns", type=int, default=4, help="O10 turns averaged per scan run")
     parser.add_argument("--check-turns", type=int, default=8, help="O10 turns averaged in the final check")
     parser.add_argument("--points", type=int, default=8, help="scan points per phase")
+    parser.add_argument("--passes", type=int, default=2, help="sweeps over all steps (the steps interact)")
     args = parser.parse_args()
     scan = np.arange(args.points) * 360.0 / args.points
     found = {}
     with ProcessPoolExecutor(max_workers=2) as pool:
-        for keys, pair, target in STEPS:
+        for keys, pair, target in STEPS * args.passes:
             cases = [{"solver.averaging_turns": args.turns, **found, **{k: float(p) for k in keys}} for p in scan]
             results = list(pool.map(evaluate, cases))
             values = np.array([r[pair][0] for r in results])
-            phase = fit_phase(scan, values, target)
+            phase = fit_phase(scan, values, target, found.get(keys[0]))
             found.update({k: phase for k in keys})
             print(
                 f"{', '.join(keys)}: Omega{pair} over the scan {dict(zip(scan.tolist(), np.round(values, 4).tolist()))}"

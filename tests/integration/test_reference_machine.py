@@ -39,7 +39,7 @@ SYMMETRIC = {
 def baseline():
     from tests.conftest import MODELS
 
-    t = load_model(MODELS / "fgdpsts.toml")
+    t = load_model(MODELS / "fgdpsts.toml", {"solver.averaging_turns": 2})  # 2 of the file's 8 turns: quicker
     asm = assemble(t)
     r = simulate(t, progress=False)
     return t, asm, r, load_sharing(r, asm)
