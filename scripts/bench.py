@@ -31,13 +31,14 @@ def main() -> None:
     args = parser.parse_args()
 
     t = load_model(MODEL)
-    walls, rates = [], []
+    walls, rates, integrations = [], [], []
     for _ in range(args.repeat):
         started = time.perf_counter()
         r = simulate(t, duration=args.duration, progress=False)
         walls.append(time.perf_counter() - started)
         rates.append(r.info["steps_per_s"])
-    solve_wall = r.info["wall_s"]
+        integrations.append(r.info["wall_s"])
+    solve_wall = statistics.median(integrations)
     asm = assemble(t)
     started = time.perf_counter()
     build(asm, asm.static_state(), 0 * asm.static_state())
