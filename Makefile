@@ -4,7 +4,7 @@ PYTHON ?= python3
 VENV ?= .venv
 BIN = $(VENV)/bin
 
-.PHONY: demo test test-slow bench lint clean
+.PHONY: demo test test-slow studies bench lint clean
 
 $(BIN)/.installed: setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +20,9 @@ test: $(BIN)/.installed  ## the default test suite (physics checks, a few minute
 
 test-slow: $(BIN)/.installed  ## long checks behind the `slow` marker
 	$(BIN)/python -m pytest -m slow
+
+studies: $(BIN)/.installed  ## every study of the paper: figures, tables, results/studies/report.md
+	$(BIN)/python scripts/studies/all
 
 bench: $(BIN)/.installed  ## speed of the baseline model against the scipy reference
 	$(BIN)/python scripts/bench.py

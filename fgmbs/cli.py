@@ -46,6 +46,66 @@ def run(args) -> int:
     return 0
 
 
+def sweep(args) -> int:
+    from fgmbs.model.loader import check_override_names
+    from fgmbs.studies.cases import cartesian
+    from fgmbs.studies.execute import run_sweep
+    from fgmbs.studies.store import Store
+    from fgmbs.studies.table import write_tables
+
+    if len(args.param) != len(args.values):
+        raise ModelError(
+            "sweep: give one --values list after every --param, e.g. --param backlash_stage1_um --values 0,10,20"
+        )
+    grid = {name: [parse_value(v) for v in values.split(",")] for name, values in zip(args.param, args.values)}
+    fixed = _overrides(args.set)
+    check_override_names(args.model, list(grid) + list(fixed))
+    load_model(args.model, fixed)  # a broken model file fails here, once, not in every case
+    cases = cartesian(args.model, grid, fixed, args.duration, args.step)
+    out = Path(args.out) if args.out else Path("results") / "sweeps" / f"{Path(args.model).stem}-{'-'.join(grid)}"
+    rows = run_sweep(
+        cases,
+        Store(out),
+        scheduler=args.scheduler,
+        workers=args.workers,
+        progress=not args.quiet,
+        retry_failed=args.retry_failed,
+    )
+    csv_path, json_path = write_tables(rows, out, args.json)
+    for row in rows:
+        values = ", ".join(f"{k}={v}" for k, v in row["params"].items())
+        if row["status"] == "ok":
+            d = row["dlsc"]
+            print(f"{values}: Omega_I {d['Omega_I']:.4f}  Omega_II {d.get('Omega_II', float('nan')):.4f}")
+        else:
+            print(f"{values}: failed: {row['error']}")
+    failed = sum(r["status"] != "ok" for r in rows)
+    print(f"\n{len(rows)} cases, {failed} failed; wrote {csv_path} and {json_path} (cases kept in {out / 'cases'})")
+    return 0
+
+
+def study(args) -> int:
+    from fgmbs.studies.run import run_studies
+
+    load_model(args.model)
+    try:
+        report = run_studies(
+            args.names,
+            args.model,
+            args.out,
+            grid=args.grid,
+            turns=args.turns,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            progress=not args.quiet,
+        )
+    except ValueError as exc:
+        print(f"fgmbs: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {report} and the figures and tables beside it")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="fgmbs", description="Gear-transmission multibody simulation on Exudyn.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -64,8 +124,42 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--json", help="also write the JSON summary here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
+
+    p = sub.add_parser("sweep", help="run the cartesian product of knob values, one simulation per case")
+    p.add_argument("model")
+    p.add_argument("--param", action="append", required=True, metavar="NAME", help="a knob or dotted model key")
+    p.add_argument("--values", action="append", required=True, metavar="V1,V2,...", help="values of the --param before")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="fixed override for every case")
+    p.add_argument("--duration", type=float, help="simulated time per case [s]")
+    p.add_argument("--step", type=float, help="time step [s]")
+    p.add_argument("--out", help="results folder (default: results/sweeps/MODEL-PARAMS)")
+    p.add_argument("--json", help="also write the JSON table here")
+    p.add_argument(
+        "--scheduler", help="Dask scheduler address (tcp://host:8786), or 'serial'; default: local processes"
+    )
+    p.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
+    p.add_argument("--retry-failed", action="store_true", help="run again the cases that failed before")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=sweep)
+
+    p = sub.add_parser("study", help="run named studies of the paper (spec section 9) and write a report page")
+    p.add_argument("names", nargs="+", metavar="NAME", help="study names, or all")
+    p.add_argument("--model", default="models/fgdpsts.toml")
+    p.add_argument("--out", default="results/studies")
+    p.add_argument(
+        "--grid",
+        choices=("paper", "reduced"),
+        default="paper",
+        help="paper: the paper's ranges; reduced: end points and short runs (a smoke test)",
+    )
+    p.add_argument("--turns", type=int, default=2, help="O10 turns averaged per case (paper grid)")
+    p.add_argument("--scheduler", help="Dask scheduler address, or 'serial'; default: local processes")
+    p.add_argument("--workers", type=int)
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=study)
     args = parser.parse_args(argv)
     from fgmbs.solve import SimulationDiverged
+    from fgmbs.studies.execute import SweepInterrupted
 
     try:
         return args.func(args)
@@ -75,6 +169,9 @@ def main(argv: list[str] | None = None) -> int:
     except SimulationDiverged as exc:
         print(f"fgmbs: {exc}", file=sys.stderr)
         return 3
+    except SweepInterrupted as exc:
+        print(f"fgmbs: {exc}", file=sys.stderr)
+        return 130
     except KeyboardInterrupt:
         print("fgmbs: interrupted; nothing was written for this run", file=sys.stderr)
         return 130

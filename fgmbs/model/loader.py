@@ -346,6 +346,15 @@ def apply_overrides(raw: dict, overrides: dict[str, Any], source: str) -> dict:
     return raw
 
 
+def check_override_names(path: str | Path, names: list[str]) -> None:
+    """Raise ModelError unless every name is a knob of the model or a dotted key
+    that addresses an existing item (the values are checked per case)."""
+    raw = tomllib.loads(Path(path).read_text())
+    for name in names:
+        if name not in raw.get("knobs", {}):
+            apply_overrides(raw, {name: 0.0}, str(path))
+
+
 # ---------------------------------------------------------------- loading
 
 

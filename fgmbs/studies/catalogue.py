@@ -1,0 +1,156 @@
+"""The sensitivity studies of the paper (spec section 9) as named specs for
+the reference model. Each study is one or more sweeps of a knob from the
+baseline; the grids are the paper's ranges, `reduced` two end points and a
+short run for smoke-testing the whole chain."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A knob's values from the baseline (knob "" : the baseline itself), with fixed overrides."""
+
+    label: str
+    knob: str
+    values: tuple
+    fixed: dict = field(default_factory=dict)
+
+    def params(self, value) -> dict:
+        return {self.knob: value} if self.knob else {}
+
+
+@dataclass(frozen=True)
+class Study:
+    name: str
+    title: str
+    kind: str  # "sweep", "histories" (coefficients over time) or "stiffness" (the mesh-stiffness curves)
+    x_label: str = ""
+    x_scale: float = 1.0  # knob value -> plotted value
+    sweeps: tuple[Sweep, ...] = ()
+    log_x: bool = False
+
+
+UM = (0.0, 10.0, 20.0, 30.0, 40.0, 50.0)
+NO_ECCENTRICITY = {"eccentricity_error_um": 0.0}
+NO_INSTALLATION = {"installation_error_um": 0.0}
+
+STUDIES = {
+    s.name: s
+    for s in (
+        Study(
+            "time_histories",
+            "Coefficients over dimensionless time: baseline, stage-I backlash 0, all backlash 0",
+            "histories",
+            sweeps=(
+                Sweep("baseline", "", (None,)),
+                Sweep("stage-I backlash 0", "backlash_stage1_um", (0.0,)),
+                Sweep("all backlash 0", "backlash_all_um", (0.0,)),
+            ),
+        ),
+        Study(
+            "errors",
+            "Installation and eccentricity errors, stage I and stage II gears separately",
+            "sweep",
+            "error [µm]",
+            1.0,
+            (
+                Sweep(
+                    "installation error A, stage I (E = 0)",
+                    "installation_error_stage1_um",
+                    UM,
+                    {**NO_ECCENTRICITY, "installation_error_stage2_um": 0.0},
+                ),
+                Sweep(
+                    "installation error A, stage II (E = 0)",
+                    "installation_error_stage2_um",
+                    UM,
+                    {**NO_ECCENTRICITY, "installation_error_stage1_um": 0.0},
+                ),
+                Sweep(
+                    "eccentricity error E, stage I (A = 0)",
+                    "eccentricity_error_stage1_um",
+                    UM,
+                    {**NO_INSTALLATION, "eccentricity_error_stage2_um": 0.0},
+                ),
+                Sweep(
+                    "eccentricity error E, stage II (A = 0)",
+                    "eccentricity_error_stage2_um",
+                    UM,
+                    {**NO_INSTALLATION, "eccentricity_error_stage1_um": 0.0},
+                ),
+            ),
+        ),
+        Study(
+            "backlash",
+            "Meshing backlash",
+            "sweep",
+            "half backlash b [µm]",
+            1.0,
+            (
+                Sweep("stage I, b12 = b13", "backlash_stage1_um", UM),
+                Sweep("stage II, b610 ... b910", "backlash_stage2_um", UM),
+            ),
+        ),
+        Study(
+            "support_clearance",
+            "Support (bearing) clearance",
+            "sweep",
+            "clearance b_d [µm]",
+            1.0,
+            (
+                Sweep("stage-I bearings O1-O3", "support_clearance_stage1_um", UM),
+                Sweep("stage-II bearings O6-O10", "support_clearance_stage2_um", UM),
+            ),
+        ),
+        Study(
+            "spline_clearance",
+            "Spline clearance S2 (floating range of O4, O5)",
+            "sweep",
+            "S2 [µm]",
+            1.0,
+            (Sweep("S2 of both pinions", "spline_clearance_um", (0.0, 50.0, 100.0, 150.0, 250.0, 350.0, 450.0)),),
+        ),
+        Study(
+            "shaft_torsion",
+            "Input and output shaft torsional stiffness",
+            "sweep",
+            "k_in = k_out [N·m/rad]",
+            1.0,
+            (Sweep("input and output shafts", "io_shaft_torsion_Nm_per_rad", (0.5e7, 1e7, 2e7, 5e7, 10e7)),),
+            log_x=True,
+        ),
+        Study(
+            "connecting_shafts",
+            "Connecting shaft stiffness k24 = k35",
+            "sweep",
+            "k24 = k35 [N·m/rad]",
+            1.0,
+            (Sweep("shafts 24 and 35", "connecting_shaft_torsion_Nm_per_rad", (0.5e6, 1e6, 2e6, 5e6, 10e6)),),
+            log_x=True,
+        ),
+        Study(
+            "support_stiffness",
+            "All support stiffnesses times one factor",
+            "sweep",
+            "factor [-]",
+            1.0,
+            (Sweep("bearings O1-O3, O6-O10", "support_stiffness_factor", (0.05, 0.1, 0.25, 0.5, 1.0, 2.0)),),
+            log_x=True,
+        ),
+        Study("mesh_stiffness", "Mesh stiffness over one mesh cycle", "stiffness"),
+    )
+}
+
+REDUCED_RUN = {"solver.transient_s": 0.03}  # with the short duration below: a smoke test, not a result
+REDUCED_DURATION = 0.08  # [s]
+
+
+def reduced(study: Study) -> Study:
+    """The same study on the end points of each grid."""
+    sweeps = tuple(
+        Sweep(s.label, s.knob, (s.values[0], s.values[-1]) if len(s.values) > 1 else s.values, s.fixed)
+        for s in study.sweeps
+    )
+    return Study(study.name, study.title, study.kind, study.x_label, study.x_scale, sweeps, study.log_x)

@@ -1,0 +1,100 @@
+"""Executors: run the cases of a sweep serially, on a local process pool
+(the default) or on a Dask distributed cluster, storing each row as it
+arrives, skipping what the store already holds."""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Iterable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+from fgmbs.studies.cases import Case, evaluate
+from fgmbs.studies.store import Store
+
+
+class SweepInterrupted(RuntimeError):
+    """A sweep stopped before its last case; the finished cases are stored."""
+
+
+def run_sweep(
+    cases: list[Case],
+    store: Store,
+    scheduler=None,
+    workers: int | None = None,
+    progress: bool = True,
+    retry_failed: bool = False,
+) -> list[dict]:
+    """Evaluate every case not yet in the store and return all rows in case
+    order. `scheduler`: None for a local process pool, "serial", a Dask
+    scheduler address ("tcp://host:8786") or a dask.distributed.Client."""
+
+    def pending(case):
+        return not store.has(case.key) or (retry_failed and store.get(case.key)["status"] != "ok")
+
+    todo = [c for c in cases if pending(c)]
+    bar = _bar(len(cases), len(cases) - len(todo)) if progress else None
+    failures = 0
+    try:
+        for row in _execute(todo, scheduler, workers):
+            store.put(row)
+            failures += row["status"] != "ok"
+            if bar is not None:
+                bar.update(1)
+                bar.set_postfix(failed=failures)
+    except (KeyboardInterrupt, SweepInterrupted) as exc:
+        done = sum(store.has(c.key) for c in cases)
+        raise SweepInterrupted(
+            f"sweep interrupted ({type(exc).__name__}): {done} of {len(cases)} cases are done and "
+            f"kept in {store.folder}; run the same command again to finish the rest"
+        ) from None
+    finally:
+        if bar is not None:
+            bar.close()
+    return [store.get(c.key) for c in cases]
+
+
+def _execute(todo: list[Case], scheduler, workers: int | None) -> Iterator[dict]:
+    if not todo:
+        return
+    if scheduler == "serial" or (scheduler is None and (workers or os.cpu_count() or 1) == 1):
+        yield from map(evaluate, todo)
+    elif scheduler is None:
+        yield from _process_pool(todo, workers or min(os.cpu_count() or 1, len(todo)))
+    else:
+        yield from _dask(todo, scheduler)
+
+
+def _process_pool(todo: list[Case], workers: int) -> Iterable[dict]:
+    from concurrent.futures.process import BrokenProcessPool
+
+    pool = ProcessPoolExecutor(max_workers=workers)
+    try:
+        futures = [pool.submit(evaluate, c) for c in todo]
+        for future in as_completed(futures):
+            try:
+                yield future.result()
+            except BrokenProcessPool:
+                raise SweepInterrupted("a worker process died") from None
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _dask(todo: list[Case], scheduler) -> Iterable[dict]:
+    from dask.distributed import Client
+    from dask.distributed import as_completed as dask_completed
+
+    client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    try:
+        futures = client.map(evaluate, todo, pure=False)
+        for future in dask_completed(futures):
+            yield future.result()
+    finally:
+        if client is not scheduler:
+            client.close()
+
+
+def _bar(total: int, done: int):
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=done, desc="cases", unit="case", file=sys.stderr, dynamic_ncols=True)

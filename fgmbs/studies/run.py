@@ -1,0 +1,165 @@
+"""Run the named studies of the catalogue: cases -> store -> tables ->
+figure -> a short reading of each trend -> one report page."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fgmbs.studies.cases import Case
+from fgmbs.studies.catalogue import REDUCED_DURATION, REDUCED_RUN, STUDIES, Study, reduced
+from fgmbs.studies.execute import run_sweep
+from fgmbs.studies.store import Store
+from fgmbs.studies.table import write_tables
+
+
+def run_study(
+    study: Study,
+    model: str | Path,
+    out: str | Path,
+    grid: str = "paper",
+    turns: int = 2,
+    scheduler=None,
+    workers: int | None = None,
+    progress: bool = True,
+) -> dict:
+    """Run one study; return {"name", "title", "figure", "reading", "wall_s"}."""
+    from fgmbs.model import load_model
+    from fgmbs.physics.assembly import assemble
+    from fgmbs.viz.study_figures import plot_histories, plot_stiffness, plot_sweeps
+
+    folder = Path(out) / study.name
+    folder.mkdir(parents=True, exist_ok=True)
+    figure = folder / f"{study.name}.png"
+    if study.kind == "stiffness":
+        asm = assemble(load_model(model))
+        plot_stiffness(asm, figure)
+        return {
+            "name": study.name,
+            "title": study.title,
+            "figure": figure,
+            "wall_s": 0.0,
+            "reading": _stiffness_reading(asm),
+        }
+    if grid == "reduced":
+        study, run_fixed, duration = reduced(study), dict(REDUCED_RUN), REDUCED_DURATION
+    else:
+        run_fixed, duration = {"solver.averaging_turns": turns}, None
+    histories = str(folder / "histories") if study.kind == "histories" else None
+    per_sweep = [
+        (s, [Case(str(model), s.params(v), {**run_fixed, **s.fixed}, duration, None, histories) for v in s.values])
+        for s in study.sweeps
+    ]
+    all_cases = [c for _, cases in per_sweep for c in cases]
+    rows = run_sweep(all_cases, Store(folder), scheduler=scheduler, workers=workers, progress=progress)
+    write_tables(rows, folder)
+    by_key = {r["key"]: r for r in rows}
+    sweeps = [(s, [by_key[c.key] for c in cases]) for s, cases in per_sweep]
+    if study.kind == "histories":
+        plot_histories(study, _histories(sweeps, model, histories), figure)
+    else:
+        plot_sweeps(study, sweeps, figure)
+    return {
+        "name": study.name,
+        "title": study.title,
+        "figure": figure,
+        "reading": _reading(study, sweeps),
+        "wall_s": float(sum(r["wall_s"] for r in rows)),
+    }
+
+
+def _histories(sweeps, model, folder) -> list[tuple]:
+    from fgmbs.load_sharing import dimensionless_time_scale, load_sharing
+    from fgmbs.model import load_model
+    from fgmbs.physics.assembly import assemble
+    from fgmbs.results import Results
+
+    items = []
+    for sweep, rows in sweeps:
+        row = rows[0]
+        if row["status"] != "ok":
+            continue
+        case = row["case"]
+        asm = assemble(load_model(model, {**case["fixed"], **case["params"]}))
+        results = Results.load(Path(folder) / f"{row['key']}.npz")
+        items.append((sweep.label, results, load_sharing(results, asm), dimensionless_time_scale(asm, "12")))
+    return items
+
+
+def _reading(study: Study, sweeps) -> str:
+    """A sentence per sweep: where each headline coefficient starts, ends and peaks."""
+    lines = []
+    for sweep, rows in sweeps:
+        ok = [r for r in rows if r["status"] == "ok"]
+        failed = len(rows) - len(ok)
+        if not ok:
+            lines.append(f"{sweep.label}: every case failed ({rows[0]['error']}).")
+            continue
+        parts = []
+        for key in ("Omega_I", "Omega_II", "Omega_II_global"):
+            values = np.array([r["dlsc"].get(key, np.nan) for r in ok])
+            if len(ok) == 1:
+                parts.append(f"{key.replace('Omega_', 'Ω_')} = {values[0]:.3f}")
+                continue
+            x = [r["params"][sweep.knob] for r in ok]
+            name = key.replace("Omega_", "Ω_")
+            peak = f"max {values.max():.3f} at {x[int(values.argmax())]:g}"
+            if abs(values[-1] - values[0]) <= 0.005:  # below the per-case spread: no trend to name
+                parts.append(f"{name} stays near {values.mean():.3f} ({values[0]:.3f} → {values[-1]:.3f}, {peak})")
+            else:
+                trend = "rises" if values[-1] > values[0] else "falls"
+                parts.append(f"{name} {trend} from {values[0]:.3f} to {values[-1]:.3f} ({peak})")
+        if study.name == "spline_clearance":
+            for gear in ok[-1]["spline_radius"]:
+                r = [row["spline_radius"][gear]["max_um"] for row in ok]
+                parts.append(f"max R of {gear} {r[0]:.1f} → {r[-1]:.1f} µm")
+        minimum = min(min(p["min_force_ratio"] for p in r["dlsc"]["pairs"].values()) for r in ok)
+        parts.append(
+            "some mesh loses contact" if minimum <= 0 else f"every mesh stays in contact (min F/F_nom {minimum:.2f})"
+        )
+        lines.append(f"{sweep.label}: " + "; ".join(parts) + (f"; {failed} case(s) failed" if failed else "") + ".")
+    return "\n".join(f"- {line}" for line in lines)
+
+
+def _stiffness_reading(asm) -> str:
+    lines = []
+    for name, mesh in asm.transmission.meshes.items():
+        v = mesh.stiffness.values / 1e3
+        lines.append(f"- {name}: {v.min():.4g}–{v.max():.4g} N/mm, mean {v.mean():.4g} N/mm ({mesh.stiffness.source})")
+    return "\n".join(lines)
+
+
+def run_studies(names: list[str], model: str | Path, out: str | Path, **options) -> Path:
+    """Run the named studies ("all" for every one) and write out/report.md."""
+    selected = list(STUDIES) if names == ["all"] else names
+    unknown = [n for n in selected if n not in STUDIES]
+    if unknown:
+        raise ValueError(f"unknown study '{unknown[0]}'; the studies are: all, {', '.join(STUDIES)}")
+    out = Path(out)
+    started = time.perf_counter()
+    parts = [run_study(STUDIES[n], model, out, **options) for n in selected]
+    wall = time.perf_counter() - started
+    cpu = sum(p["wall_s"] for p in parts)
+    header = (
+        f"Grid: {options.get('grid', 'paper')}; O10 turns averaged per case: {options.get('turns', 2)} "
+        "(the standard error of stage-II means is about ±0.015 at 2 turns: differences below that are noise). "
+        f"This run: {wall / 60:.1f} min wall for {cpu / 60:.1f} min of case time (cases run in parallel; "
+        "cases already in the store are not run again)."
+    )
+    lines = [f"# Studies of {Path(model).name}", "", header, ""]
+    for p in parts:
+        lines += [
+            f"## {p['title']}",
+            "",
+            f"![{p['name']}]({p['figure'].relative_to(out)})",
+            "",
+            p["reading"],
+            "",
+            f"Table: `{p['name']}/table.csv`" if p["name"] != "mesh_stiffness" else "",
+            "",
+        ]
+    report = out / "report.md"
+    report.write_text("\n".join(lines))
+    return report

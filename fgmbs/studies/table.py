@@ -1,0 +1,54 @@
+"""Sweep rows -> the results table (CSV for spreadsheets, JSON for programs)."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+
+def flat(row: dict) -> dict:
+    """One CSV record: swept values, Omega_*, every pair's mean and peak, pinion displacements, wall time, status."""
+    out = dict(row["params"])
+    dlsc = row.get("dlsc", {})
+    out.update({k: v for k, v in dlsc.items() if k.startswith("Omega_")})
+    for pair, values in dlsc.get("pairs", {}).items():
+        out[f"mean_{pair}"] = values["mean"]
+        out[f"peak_{pair}"] = values["peak"]
+    for gear, r in row.get("spline_radius", {}).items():
+        out[f"R_{gear}_mean_um"] = r["mean_um"]
+        out[f"R_{gear}_max_um"] = r["max_um"]
+    out.update(wall_s=row["wall_s"], status=row["status"], error=row["error"])
+    return out
+
+
+def write_tables(rows: list[dict], folder: str | Path, json_path: str | Path | None = None) -> tuple[Path, Path]:
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    records = [flat(r) for r in rows]
+    columns = list(dict.fromkeys(k for r in records for k in r))
+    csv_path = folder / "table.csv"
+    with csv_path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=columns)
+        writer.writeheader()
+        writer.writerows(records)
+    data = {
+        "cases": [
+            {
+                "params": r["params"],
+                "status": r["status"],
+                "error": r["error"],
+                "wall_s": r["wall_s"],
+                "dlsc": r.get("dlsc", {}),
+                "spline_radius": r.get("spline_radius", {}),
+            }
+            for r in rows
+        ]
+    }
+    text = json.dumps(data, indent=1, default=float)
+    table_json = folder / "table.json"
+    table_json.write_text(text)
+    if json_path:
+        Path(json_path).parent.mkdir(parents=True, exist_ok=True)
+        Path(json_path).write_text(text)
+    return csv_path, table_json

@@ -1,0 +1,113 @@
+"""Figures of the parameter studies: coefficients against the swept value,
+coefficients over dimensionless time, and the mesh-stiffness curves."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+BRANCHES = ("12", "13", "610", "710", "810", "910")
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_sweeps(study, sweeps: list[tuple], path: str | Path) -> Path:
+    """One panel per sweep: Omega_I, Omega_II (paper, per pinion) and
+    Omega_II_global bold, the branch means thin, against the swept value;
+    `sweeps` = [(Sweep, rows)]. Spline studies get a panel of R4, R5."""
+    plt = _pyplot()
+    with_radius = any(r.get("spline_radius") for _, rows in sweeps for r in rows) and study.name == "spline_clearance"
+    panels = len(sweeps) + with_radius
+    columns = min(panels, 2)
+    rows_of_panels = -(-panels // columns)
+    fig, grid = plt.subplots(rows_of_panels, columns, figsize=(6.0 * columns, 4.0 * rows_of_panels), squeeze=False)
+    axes = grid.reshape(1, -1)
+    for ax, (sweep, rows) in zip(axes[0], sweeps):
+        ok = [r for r in rows if r["status"] == "ok"]
+        x = np.array([r["params"][sweep.knob] for r in ok]) * study.x_scale
+        for key, style in (("Omega_I", "-o"), ("Omega_II", "-s"), ("Omega_II_global", "--^")):
+            ax.plot(x, [r["dlsc"].get(key, np.nan) for r in ok], style, lw=2, label=key.replace("Omega_", "Ω_"))
+        for pair in BRANCHES:
+            ax.plot(x, [r["dlsc"]["pairs"][pair]["mean"] for r in ok], lw=0.7, alpha=0.6, label=f"Ω{pair}")
+        failed = [r["params"][sweep.knob] * study.x_scale for r in rows if r["status"] != "ok"]
+        for value in failed:
+            ax.axvline(value, color="r", lw=0.8, ls=":")
+        ax.set_title(sweep.label + (f" ({len(failed)} failed)" if failed else ""), fontsize=9)
+        ax.set_xlabel(study.x_label)
+        ax.axhline(1.0, color="k", lw=0.5)
+        if study.log_x:
+            ax.set_xscale("log")
+    axes[0, 0].set_ylabel("dynamic load-sharing coefficient")
+    axes[0, 0].legend(fontsize=7, ncol=2)
+    if with_radius:
+        ax = axes[0, len(sweeps)]
+        sweep, rows = sweeps[0]
+        ok = [r for r in rows if r["status"] == "ok"]
+        x = np.array([r["params"][sweep.knob] for r in ok]) * study.x_scale
+        for gear in ok[0]["spline_radius"]:
+            ax.plot(x, [r["spline_radius"][gear]["mean_um"] for r in ok], "-o", label=f"R {gear} mean")
+            ax.plot(x, [r["spline_radius"][gear]["max_um"] for r in ok], "--", label=f"R {gear} max")
+        ax.plot(x, x, "k:", lw=0.7, label="R = S2")
+        ax.set_xlabel(study.x_label)
+        ax.set_ylabel("pinion radial displacement R [µm]")
+        ax.legend(fontsize=7)
+    fig.suptitle(study.title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def plot_histories(study, items: list[tuple], path: str | Path) -> Path:
+    """Stage-I and stage-II coefficients over dimensionless time, one row per
+    case; `items` = [(label, Results, LoadSharing, time scale omega_n)]."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(items), 2, figsize=(12, 2.6 * len(items)), squeeze=False, sharex=True)
+    for row, (label, results, ls, omega_n) in zip(axes, items):
+        tau = results.time * omega_n
+        for ax, pairs, stage in ((row[0], ("12", "13"), "I"), (row[1], ("610", "710", "810", "910"), "II")):
+            for pair in pairs:
+                ax.plot(tau, ls.series[pair], lw=0.4, label=f"Ω{pair} = {ls.pairs[pair].mean:.3f}")
+            ax.axhline(1.0, color="k", lw=0.5)
+            ax.set_title(f"{label}: stage {stage}", fontsize=9)
+            ax.legend(fontsize=7, loc="upper right", ncol=2)
+    for ax in axes[-1]:
+        ax.set_xlabel("dimensionless time τ = ω_n t")
+    fig.suptitle(study.title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def plot_stiffness(asm, path: str | Path) -> Path:
+    """Every mesh's stiffness over one mesh cycle [N/mm], one line per distinct curve."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4))
+    shown = {}
+    for name, mesh in asm.transmission.meshes.items():
+        key = tuple(np.round(mesh.stiffness.values, 3))
+        shown.setdefault(key, []).append(name)
+    position = np.linspace(0.0, 1.0, 401)
+    from fgmbs.physics.stiffness_curve import periodic_interp
+
+    for names in shown.values():
+        values = asm.transmission.meshes[names[0]].stiffness.values
+        ax.plot(position, periodic_interp(values, position) / 1e3, label=", ".join(names))
+    ax.set_xlabel("mesh position [cycles]")
+    ax.set_ylabel("mesh stiffness [N/mm]")
+    ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    ax.set_title("Mesh stiffness over one mesh cycle")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
