@@ -206,24 +206,15 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray) -> ExudynModel:
     mbs.AddLoad(LoadCoordinate(markerNumber=rotation_marker[t.operating.input_body], load=t.operating.input_torque))
     mbs.AddLoad(LoadCoordinate(markerNumber=rotation_marker[t.operating.output_body], load=-asm.kin.output_torque))
 
-    coordinates, velocities = {}, {}
-    for name, n in node.items():
-        coordinates[name] = mbs.AddSensor(
-            SensorNode(
-                nodeNumber=n,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=exu.OutputVariableType.Coordinates,
+    sensors = {}
+    for kind in (exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t):
+        sensors[kind] = {
+            name: mbs.AddSensor(
+                SensorNode(nodeNumber=n, storeInternal=True, writeToFile=False, outputVariableType=kind)
             )
-        )
-        velocities[name] = mbs.AddSensor(
-            SensorNode(
-                nodeNumber=n,
-                storeInternal=True,
-                writeToFile=False,
-                outputVariableType=exu.OutputVariableType.Coordinates_t,
-            )
-        )
+            for name, n in node.items()
+        }
+    coordinates, velocities = sensors[exu.OutputVariableType.Coordinates], sensors[exu.OutputVariableType.Coordinates_t]
     mbs.Assemble()
     return ExudynModel(sc, mbs, asm, coordinates, velocities, node, keep)
 

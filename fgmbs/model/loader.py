@@ -398,23 +398,9 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
     gears = {}
     for i, g in enumerate(items("gear")):
         d = r.table(g, "gear", f"[[gear]] #{i + 1} '{g.get('name', '?') if isinstance(g, dict) else '?'}'")
+        # the SI names of the schema are the dataclass fields
         gears[d["name"]] = Gear(
-            name=d["name"],
-            kind=d["kind"],
-            teeth=d["teeth"],
-            module=d["module"],
-            face_width=d["face_width"],
-            pressure_angle=d["pressure_angle"],
-            helix_angle=d["helix_angle"],
-            mass=d["mass"],
-            inertia=d["inertia"],
-            centre=np.array(d["centre"]),
-            axis=AXES[d["axis"]],
-            lateral_dofs=tuple(d["lateral_dofs"]),
-            eccentricity=d["eccentricity"],
-            eccentricity_phase=d["eccentricity_phase"],
-            installation=d["installation"],
-            installation_phase=d["installation_phase"],
+            **{**d, "centre": np.array(d["centre"]), "axis": AXES[d["axis"]], "lateral_dofs": tuple(d["lateral_dofs"])}
         )
         if gears[d["name"]].kind == "spur" and d["helix_angle"] != 0:
             r.fail(
@@ -461,29 +447,15 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
             d["damping"],
             d["stiffness_phase"],
         )
-    bearings = tuple(
-        Bearing(
-            body(d["gear"], f"[[bearing]] #{i + 1} key 'gear'", list(gears)),
-            tuple(d["stiffness"]),
-            tuple(d["damping"]),
-            d["clearance"],
-        )
-        for i, d in ((i, r.table(b, "bearing", f"[[bearing]] #{i + 1}")) for i, b in enumerate(items("bearing")))
-    )
-    splines = tuple(
-        Spline(
-            gear=body(d["gear"], f"[[spline]] #{i + 1} key 'gear'", list(gears)),
-            stiffness=d["stiffness"],
-            damping=tuple(d["damping"]),
-            clearance=d["clearance"],
-            friction_coefficient=d["friction_coefficient"],
-            spline_radius=d["spline_radius"],
-            friction_velocity=d["friction_velocity"],
-            friction_damping=d["friction_damping"],
-            transition=d["transition"],
-        )
-        for i, d in ((i, r.table(s, "spline", f"[[spline]] #{i + 1}")) for i, s in enumerate(items("spline")))
-    )
+    bearings, splines = [], []
+    for i, raw_item in enumerate(items("bearing")):
+        d = r.table(raw_item, "bearing", f"[[bearing]] #{i + 1}")
+        body(d["gear"], f"[[bearing]] #{i + 1} key 'gear'", list(gears))
+        bearings.append(Bearing(**{**d, "stiffness": tuple(d["stiffness"]), "damping": tuple(d["damping"])}))
+    for i, raw_item in enumerate(items("spline")):
+        d = r.table(raw_item, "spline", f"[[spline]] #{i + 1}")
+        body(d["gear"], f"[[spline]] #{i + 1} key 'gear'", list(gears))
+        splines.append(Spline(**{**d, "damping": tuple(d["damping"])}))
     shafts = tuple(
         Shaft(
             d["name"],
@@ -516,8 +488,8 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
         gears=gears,
         rotors=rotors,
         meshes=meshes,
-        bearings=bearings,
-        splines=splines,
+        bearings=tuple(bearings),
+        splines=tuple(splines),
         shafts=shafts,
         operating=operating,
         solver=SolverSettings(**solver),
