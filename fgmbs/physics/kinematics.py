@@ -92,6 +92,20 @@ def pitch_point(a: Gear, b: Gear) -> np.ndarray:
     return a.centre + a.pitch_radius * _unit(_perp(b.centre - a.centre, a.axis))
 
 
+def line_of_action(driver: Gear, driven: Gear, driver_spin: np.ndarray, p: np.ndarray, alpha: float) -> np.ndarray:
+    """Unit normal of the loaded flanks at the pitch point p, the direction of
+    the force on the driven gear: the driver's pitch-point velocity tilted by
+    the transverse pressure angle so that it pushes the driven gear away from
+    the driver (along the driver's radius at p, or against the pinion's radius
+    where a face gear drives)."""
+    tangent = _unit(np.cross(driver_spin, p - driver.centre))
+    if driver.kind == "face":
+        radial = -_unit(_perp(p - driven.centre, driven.axis))
+    else:
+        radial = _unit(_perp(p - driver.centre, driver.axis))
+    return np.cos(alpha) * tangent + np.sin(alpha) * radial
+
+
 @dataclass(frozen=True)
 class MeshKinematics:
     """Kinematics of one mesh at the layout position."""
@@ -169,9 +183,7 @@ def kinematics(t: Transmission) -> Kinematics:
         gi, gj = t.gears[m.driver], t.gears[m.driven]
         p = pitch_point(gi, gj)
         alpha = transverse_pressure_angle(gi if gi.kind != "face" else gj)
-        tangent = _unit(np.cross(spin[gi.name], p - gi.centre))
-        radial = _unit(_perp(p - gi.centre, gi.axis))
-        n = np.cos(alpha) * tangent + np.sin(alpha) * radial
+        n = line_of_action(gi, gj, spin[gi.name], p, alpha)
         w_i, w_j = gi.lateral_axes @ n, gj.lateral_axes @ n
         if not (np.isclose(np.linalg.norm(w_i), 1.0) and np.allclose(w_i, w_j)):
             raise ModelError(
@@ -196,6 +208,11 @@ def kinematics(t: Transmission) -> Kinematics:
             speed[gi.name] * gi.teeth / (2 * np.pi),
         )
     torque, force = _torque_flow(t, meshes)
+    if t.operating.output_body not in torque:
+        raise ModelError(
+            f"{t.source}: [operating] key 'output_body': no power reaches '{t.operating.output_body}' "
+            f"from '{t.operating.input_body}'; check driver and driven of the [[mesh]] tables along the path"
+        )
     return Kinematics(spin, speed, meshes, torque, force, torque[t.operating.output_body])
 
 

@@ -59,3 +59,29 @@ def test_floating_pinion_forces_cancel(kin):
     # idlers 180 degrees apart: the two mesh normals on each pinion are opposite (spec section 6)
     assert np.allclose(kin.meshes["46"].normal, -kin.meshes["47"].normal)
     assert np.allclose(kin.meshes["58"].normal, -kin.meshes["59"].normal)
+
+
+def test_face_gear_driving_its_pinion_pushes_the_pinion_away():
+    from fgmbs.physics.kinematics import line_of_action, pitch_point
+    from tests.conftest import MODELS
+
+    t = load_model(MODELS / "fgdpsts.toml")
+    k = kinematics(t)
+    o1, o2 = t.gears["O1"], t.gears["O2"]
+    p = pitch_point(o2, o1)
+    n = line_of_action(o2, o1, k.spin["O2"], p, o1.pressure_angle)
+    assert n @ np.cross(k.spin["O2"], p - o2.centre) > 0  # along the driving flank's motion
+    assert n @ (o1.centre - p) > 0  # toward the pinion's axis: away from the face gear above it
+    assert n[2] == pytest.approx(-np.sin(o1.pressure_angle))  # tilted by the pressure angle, O2 sits above O1
+
+
+def test_power_that_cannot_reach_the_output_is_a_model_error():
+    from fgmbs.model import ModelError
+    from tests.conftest import MODELS
+
+    with pytest.raises(ModelError, match=r"no power reaches 'load' from 'prime_mover'"):
+        # every output mesh turned round: O10 drives the idlers, nothing drives O10
+        reversed_meshes = {}
+        for mesh, idler in (("610", "O6"), ("710", "O7"), ("810", "O8"), ("910", "O9")):
+            reversed_meshes.update({f"mesh.{mesh}.driver": "O10", f"mesh.{mesh}.driven": idler})
+        kinematics(load_model(MODELS / "fgdpsts.toml", reversed_meshes))
