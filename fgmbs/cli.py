@@ -38,6 +38,19 @@ def run(args) -> int:
     results.save(out / "results.npz")
     (out / "summary.json").write_text(json.dumps(data, indent=2, default=float))
     plot_coefficients(results, ls, asm, out / "dlsc.png")
+    if args.rerun or args.rerun_spawn:
+        from fgmbs.viz.playback import record, spawn_viewer
+
+        port = None
+        if args.rerun_spawn:
+            port = args.rerun_port
+            spawn_viewer(port)
+        logged = record(results, asm, args.rerun, port, args.amplification, args.rerun_rate)
+        where = args.rerun or f"the viewer on 127.0.0.1:{port}"
+        print(
+            f"logged {logged['samples']} samples (every {logged['decimation']}. step) to {where} "
+            f"in {logged['log_s']:.1f} s"
+        )
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(data, indent=2, default=float))
@@ -106,6 +119,18 @@ def study(args) -> int:
     return 0
 
 
+def view(args) -> int:
+    from fgmbs.viz.playback import view as open_viewer
+
+    if not Path(args.recording).is_file():
+        print(
+            f"fgmbs: {args.recording}: no such recording; write one with fgmbs run MODEL --rerun FILE.rrd",
+            file=sys.stderr,
+        )
+        return 2
+    return open_viewer(args.recording)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="fgmbs", description="Gear-transmission multibody simulation on Exudyn.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -123,7 +148,21 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", help="results folder (default: results/MODEL_NAME)")
     p.add_argument("--json", help="also write the JSON summary here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--rerun", metavar="FILE.rrd", help="write a 3D playback recording for the rerun viewer")
+    p.add_argument("--rerun-spawn", action="store_true", help="stream the playback to a new rerun viewer")
+    p.add_argument("--rerun-port", type=int, default=9876, help="port of the spawned viewer (on 127.0.0.1)")
+    p.add_argument("--rerun-rate", type=float, metavar="HZ", help="decimate the playback to this sample rate")
+    p.add_argument(
+        "--amplification",
+        type=float,
+        default=300.0,
+        help="scale of the vibration (motion about the static state) in the playback",
+    )
     p.set_defaults(func=run)
+
+    p = sub.add_parser("view", help="open a recording in the rerun viewer")
+    p.add_argument("recording", help="a .rrd file written by fgmbs run --rerun")
+    p.set_defaults(func=view)
 
     p = sub.add_parser("sweep", help="run the cartesian product of knob values, one simulation per case")
     p.add_argument("model")

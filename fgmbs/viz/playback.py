@@ -1,0 +1,321 @@
+"""3D playback of a simulation in the rerun viewer.
+
+Every body sits at its layout position and turns at its nominal speed, with
+its vibration (the motion about the loaded static state) added and scaled by
+an amplification factor; mesh forces are arrows at the pitch points; every
+mesh, bearing and spline force and every load-sharing coefficient is a time
+series on the `sim_time` timeline. Logging is columnar (one call per entity).
+
+Entity paths:
+- `world/bodies/BODY` transform of a gear or rotor, `world/bodies/BODY/mesh` its geometry
+- `world/shafts/NAME` the torsional shafts (static)
+- `world/mesh_forces/MESH` arrow of a mesh force at its pitch point
+- `plots/dlsc/MESH`, `plots/mesh_force/MESH` [N], `plots/bearing_force/GEAR/A` [N],
+  `plots/spline_radius/GEAR` [µm]
+- `info` the model, its parameters and the amplification (static)"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+TIMELINE = "sim_time"
+ARROW_LENGTH = 0.15  # [m] drawn length of a nominal mesh force
+ROTOR_OFFSET = 0.25  # [m] distance of a rotor from the gear it drives or is driven by, along the axis
+
+
+def rerun_executable() -> str:
+    """The rerun CLI of this Python environment (it need not be on PATH)."""
+    beside = Path(sys.executable).with_name("rerun")
+    return str(beside) if beside.exists() else "rerun"
+
+
+def disable_analytics() -> None:
+    """Switch rerun's analytics off in the user's rerun config before any
+    rerun code runs (a fresh home directory has them on, and fgmbs must never
+    reach the network). The file is written whole, in rerun's own layout: a
+    partial one is taken as missing and replaced by one with analytics on."""
+    import uuid
+
+    home = Path.home()
+    config_dir = Path(os.environ.get("XDG_CONFIG_HOME") or home / ".config") / "rerun"
+    data_dir = Path(os.environ.get("XDG_DATA_HOME") or home / ".local" / "share") / "rerun" / "analytics"
+    path = config_dir / "analytics.json"
+    try:
+        config = json.loads(path.read_text())
+    except (OSError, ValueError):
+        config = {}
+    if config.get("analytics_enabled") is False:
+        return
+    config_dir.mkdir(parents=True, exist_ok=True)
+    config = {
+        "analytics_id": uuid.uuid4().hex,
+        "metadata": {},
+        **config,
+        "analytics_enabled": False,
+        "config_file_path": str(path),
+        "data_dir_path": str(data_dir),
+    }
+    path.write_text(json.dumps(config))
+
+
+def _frame(axis: np.ndarray) -> np.ndarray:
+    """Rotation matrix taking local z to `axis` (columns: local x, y, z in world)."""
+    z = axis / np.linalg.norm(axis)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = helper - (helper @ z) * z
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+class Layout:
+    """Where every body sits and how it is oriented at t = 0, tooth phases
+    chosen so that meshing teeth interleave at the pitch points."""
+
+    def __init__(self, asm):
+        self.asm = asm
+        t, kin = asm.transmission, asm.kin
+        centroid = np.mean([g.centre for g in t.gears.values()], axis=0)
+        self.local_z, self.position = {}, {}
+        for g in t.gears.values():
+            if g.kind == "face":  # teeth (local +z) point to the pinion
+                pinion = next(
+                    t.gears[m.driver if m.driven == g.name else m.driven]
+                    for m in t.meshes.values()
+                    if g.name in (m.driver, m.driven)
+                )
+                toward = (pinion.centre - g.centre) @ g.axis
+                self.local_z[g.name] = g.axis * np.sign(toward)
+            else:
+                self.local_z[g.name] = g.axis
+            self.position[g.name] = g.centre
+        for s in t.shafts:
+            for rotor, partner in ((s.a, s.b), (s.b, s.a)):
+                if rotor in t.rotors and partner in t.gears:
+                    g = t.gears[partner]
+                    side = 1.0 if (g.centre - centroid) @ g.axis >= 0 else -1.0  # away from the gearbox
+                    self.local_z[rotor] = g.axis
+                    self.position[rotor] = g.centre + side * (ROTOR_OFFSET + g.face_width) * g.axis
+        self.rotation0 = {b: _frame(z) for b, z in self.local_z.items()}
+        self.sense = {b: float(np.sign(kin.spin[b] @ self.local_z[b])) if b in kin.spin else 1.0 for b in self.local_z}
+        for s in t.shafts:  # a rotor turns like the gear on its shaft
+            for rotor, partner in ((s.a, s.b), (s.b, s.a)):
+                if rotor in t.rotors and partner in t.gears:
+                    self.sense[rotor] = self.sense[partner]
+        self.phase = self._tooth_phases()
+
+    def _angle_at(self, gear, point) -> float:
+        """Angle of a world point about the gear's local z, in its local frame [rad]."""
+        local = self.rotation0[gear].T @ (point - self.position[gear])
+        return float(np.arctan2(local[1], local[0]))
+
+    def _tooth_phases(self) -> dict[str, float]:
+        """Start angles: the driver of each mesh has a tooth centre at the pitch point, the driven gear a space."""
+        t = self.asm.transmission
+        phase = {next(iter(t.gears)): 0.0}
+        pending = True
+        while pending:
+            pending = False
+            for m in t.meshes.values():
+                for known, other, offset in ((m.driver, m.driven, np.pi), (m.driven, m.driver, -np.pi)):
+                    if known in phase and other not in phase:
+                        p = self.asm.kin.meshes[m.name].contact_point
+                        pitch_known = 2 * np.pi / t.gears[known].teeth
+                        # how far the pitch point is from a tooth centre of the known gear, in tooth pitches
+                        k = ((self._angle_at(known, p) - phase[known]) / pitch_known) % 1.0
+                        teeth = t.gears[other].teeth
+                        phase[other] = self._angle_at(other, p) - (k * 2 * np.pi + offset) / teeth
+                        pending = True
+        return phase
+
+    def poses(self, time_s: np.ndarray, q: np.ndarray, q_static: np.ndarray, amplification: float):
+        """{body: (translation (N, 3), quaternion xyzw (N, 4))} of every body."""
+        from scipy.spatial.transform import Rotation
+
+        asm = self.asm
+        out = {}
+        for body in asm.transmission.bodies:
+            i = asm.start[body]
+            rotation = asm.rotation(body)
+            vibration = q[:, rotation] - q_static[rotation]
+            angle = self.sense[body] * (asm.kin.speed[body] * time_s + q_static[rotation] + amplification * vibration)
+            angle = angle + self.phase.get(body, 0.0)
+            turn = Rotation.from_matrix(self.rotation0[body]) * Rotation.from_rotvec(np.outer(angle, [0.0, 0.0, 1.0]))
+            translation = np.tile(self.position[body], (len(time_s), 1))
+            if body in asm.transmission.gears:
+                axes = asm.transmission.gears[body].lateral_axes
+                lateral = q_static[i : i + 2] + amplification * (q[:, i : i + 2] - q_static[i : i + 2])
+                translation = translation + lateral @ axes
+            out[body] = (translation, turn.as_quat())
+        return out
+
+
+def _meshes(asm, layout):
+    """Geometry of every body (gear meshes, rotor and shaft cylinders)."""
+    from fgmbs.viz.gear_meshes import cylinder_mesh, load_or_make, mesh_folder
+
+    t = asm.transmission
+    bodies = {g.name: load_or_make(g, mesh_folder(t)) for g in t.gears.values()}
+    for rotor in t.rotors:
+        partner = next(s.b if s.a == rotor else s.a for s in t.shafts if rotor in (s.a, s.b))
+        g = t.gears[partner]
+        bodies[rotor] = cylinder_mesh(0.4 * g.pitch_radius, 1.5 * g.face_width)
+    shafts = {}
+    for s in t.shafts:
+        a, b = layout.position[s.a], layout.position[s.b]
+        radius = 0.35 * min(t.gears[n].pitch_radius for n in (s.a, s.b) if n in t.gears)
+        mesh = cylinder_mesh(radius, float(np.linalg.norm(b - a)))
+        mesh.apply_transform(_placement(_frame(b - a), (a + b) / 2))
+        shafts[s.name] = mesh
+    return bodies, shafts
+
+
+def _placement(rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
+    matrix = np.eye(4)
+    matrix[:3, :3], matrix[:3, 3] = rotation, position
+    return matrix
+
+
+COLOURS = {"spur": [0.85, 0.55, 0.2], "face": [0.3, 0.6, 0.85], "helical": [0.55, 0.75, 0.35], "rotor": [0.6, 0.6, 0.6]}
+
+
+def blueprint():
+    import rerun.blueprint as rrb
+
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="world", name="transmission"),
+            rrb.Vertical(
+                rrb.TimeSeriesView(origin="plots/dlsc", name="load-sharing coefficients"),
+                rrb.TimeSeriesView(origin="plots/mesh_force", name="mesh forces [N]"),
+            ),
+            column_shares=[3, 2],
+        ),
+        rrb.TimePanel(play_state="paused"),
+        collapse_panels=True,
+    )
+
+
+def record(
+    results,
+    asm,
+    path: str | Path | None = None,
+    spawn_port: int | None = None,
+    amplification: float = 300.0,
+    rate: float | None = None,
+) -> dict:
+    """Write a recording to `path` (.rrd) and/or stream it to a viewer on
+    127.0.0.1:`spawn_port`; `rate` [Hz] decimates the samples. Returns how long
+    the logging took and how many samples went out."""
+    import rerun as rr
+
+    disable_analytics()
+    started = time.perf_counter()
+    stride = 1 if not rate else max(1, int(round(1.0 / (rate * (results.time[1] - results.time[0])))))
+    time_s = results.time[::stride]
+    q = results["q"][::stride]
+    q_static = asm.static_state()
+    layout = Layout(asm)
+    t = asm.transmission
+    rec = rr.RecordingStream(f"fgmbs-{t.name}")
+    if path is not None:
+        rec.save(str(path), default_blueprint=blueprint())
+    if spawn_port is not None:
+        rec.connect_grpc(f"rerun+http://127.0.0.1:{spawn_port}/proxy", default_blueprint=blueprint())
+    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    info = {
+        "model": t.name,
+        "source": t.source,
+        "content_hash": t.content_hash,
+        "amplification": amplification,
+        "samples": len(time_s),
+        "decimation": stride,
+        **{k: results.info[k] for k in ("duration_s", "step_s")},
+    }
+    rec.log(
+        "info",
+        rr.TextDocument(
+            "\n".join(f"- **{k}**: {v}" for k, v in info.items())
+            + "\n\nmodel metadata:\n\n"
+            + json.dumps(t.meta, indent=1, default=str),
+            media_type="text/markdown",
+        ),
+        static=True,
+    )
+    bodies, shafts = _meshes(asm, layout)
+    for name, mesh in bodies.items():
+        colour = COLOURS["rotor" if name in t.rotors else t.gears[name].kind]
+        rec.log(
+            f"world/bodies/{name}/mesh",
+            rr.Mesh3D(
+                vertex_positions=mesh.vertices,
+                triangle_indices=mesh.faces,
+                vertex_normals=mesh.vertex_normals,
+                albedo_factor=colour,
+            ),
+            static=True,
+        )
+    for name, mesh in shafts.items():
+        rec.log(
+            f"world/shafts/{name}",
+            rr.Mesh3D(
+                vertex_positions=mesh.vertices,
+                triangle_indices=mesh.faces,
+                vertex_normals=mesh.vertex_normals,
+                albedo_factor=[0.5, 0.5, 0.5],
+            ),
+            static=True,
+        )
+    index = [rr.TimeColumn(TIMELINE, duration=time_s)]
+    for body, (translation, quaternion) in layout.poses(time_s, q, q_static, amplification).items():
+        rec.send_columns(
+            f"world/bodies/{body}",
+            indexes=index,
+            columns=rr.Transform3D.columns(translation=translation, quaternion=quaternion),
+        )
+    for name, k in asm.kin.meshes.items():
+        force = results[f"mesh_force.{name}"][::stride]
+        vectors = np.outer(force / asm.kin.nominal_force[name] * ARROW_LENGTH, k.normal)
+        origins = np.tile(k.contact_point, (len(time_s), 1))
+        rec.send_columns(
+            f"world/mesh_forces/{name}", indexes=index, columns=rr.Arrows3D.columns(vectors=vectors, origins=origins)
+        )
+        rec.send_columns(f"plots/mesh_force/{name}", indexes=index, columns=rr.Scalars.columns(scalars=force))
+        if f"dlsc.{name}" in results.series:
+            rec.send_columns(
+                f"plots/dlsc/{name}",
+                indexes=index,
+                columns=rr.Scalars.columns(scalars=results[f"dlsc.{name}"][::stride]),
+            )
+    for b in t.bearings:
+        force = results[f"bearing_force.{b.gear}"][::stride]
+        for j, axis in enumerate(t.gears[b.gear].lateral_dofs):
+            rec.send_columns(
+                f"plots/bearing_force/{b.gear}/{axis}", indexes=index, columns=rr.Scalars.columns(scalars=force[:, j])
+            )
+    for s in t.splines:
+        rec.send_columns(
+            f"plots/spline_radius/{s.gear}",
+            indexes=index,
+            columns=rr.Scalars.columns(scalars=results[f"spline_radius.{s.gear}"][::stride] * 1e6),
+        )
+    rec.disconnect()  # writes the footer of the file
+    return {"log_s": time.perf_counter() - started, "samples": len(time_s), "decimation": stride}
+
+
+def spawn_viewer(port: int = 9876) -> subprocess.Popen:
+    """Start a rerun viewer that listens on 127.0.0.1:port only."""
+    disable_analytics()
+    return subprocess.Popen([rerun_executable(), "--bind", "127.0.0.1", "--port", str(port)])
+
+
+def view(path: str | Path) -> int:
+    """Open a recording in the rerun viewer (listening on 127.0.0.1 only)."""
+    disable_analytics()
+    return subprocess.call([rerun_executable(), "--bind", "127.0.0.1", str(path)])

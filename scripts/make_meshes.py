@@ -1,0 +1,14 @@
+"""Regenerate meshes/MODEL/GEAR.ply for every model in models/ (visual geometry only)."""
+
+from pathlib import Path
+
+from fgmbs.model import load_model
+from fgmbs.viz.gear_meshes import write_meshes
+
+ROOT = Path(__file__).resolve().parents[1]
+
+if __name__ == "__main__":
+    for model in sorted((ROOT / "models").glob("*.toml")):
+        t = load_model(model)
+        for path in write_meshes(t, ROOT / "meshes" / t.name):
+            print(path.relative_to(ROOT))

@@ -1,0 +1,160 @@
+"""3D playback: the recording read back against the Results, rerun's own check of the file, and the real
+viewer rendering it headless (software Vulkan) at two times."""
+
+import json
+import os
+import socket
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pytest
+
+from fgmbs.load_sharing import load_sharing
+from fgmbs.model import load_model
+from fgmbs.physics.assembly import assemble
+from fgmbs.solve import simulate
+from fgmbs.viz.playback import TIMELINE, Layout, record, rerun_executable
+
+AMPLIFICATION = 300.0
+
+
+@pytest.fixture(scope="module")
+def fresh_home(tmp_path_factory):
+    """A home directory rerun has never seen: analytics would be on there by default."""
+    home = tmp_path_factory.mktemp("home")
+    runtime = tmp_path_factory.mktemp("xdg")
+    os.chmod(runtime, 0o700)
+    saved = {k: os.environ.get(k) for k in ("HOME", "XDG_CONFIG_HOME", "XDG_RUNTIME_DIR")}
+    os.environ.update(HOME=str(home), XDG_RUNTIME_DIR=str(runtime))
+    os.environ.pop("XDG_CONFIG_HOME", None)
+    yield home
+    for k, v in saved.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
+
+
+@pytest.fixture(scope="module")
+def recording(fresh_home, tmp_path_factory):
+    from tests.conftest import MODELS
+
+    t = load_model(MODELS / "fgdpsts.toml", {"solver.transient_s": 0.005})
+    asm = assemble(t)
+    results = simulate(t, duration=0.03, progress=False)
+    results.series.update({f"dlsc.{n}": s for n, s in load_sharing(results, asm).series.items()})
+    path = tmp_path_factory.mktemp("rrd") / "baseline.rrd"
+    logged = record(results, asm, path, amplification=AMPLIFICATION)
+    return t, asm, results, path, logged
+
+
+def column(path, entity, component):
+    """(times [s], values) of one component of one entity, read with rerun's chunk reader."""
+    import rerun.chunk as rc
+
+    chunks = rc.RrdReader(path).stream().filter(content=entity, has_timeline=TIMELINE).to_chunks()
+    batches = [c.to_record_batch() for c in chunks]
+    batches = [b for b in batches if component in b.schema.names]
+    table = pa.Table.from_batches(batches).sort_by(TIMELINE)
+    times = table[TIMELINE].cast(pa.int64()).to_numpy() * 1e-9
+    values = np.array([v[0] if isinstance(v, list) else v for v in table[component].to_pylist()], dtype=float)
+    return times, values
+
+
+def test_recording_holds_every_body_with_one_transform_per_sample(recording):
+    import rerun.chunk as rc
+
+    t, asm, results, path, logged = recording
+    entities = set(rc.RrdReader(path).store().schema().entity_paths())
+    assert logged["decimation"] == 1
+    for body in t.bodies:
+        assert f"/world/bodies/{body}" in entities and f"/world/bodies/{body}/mesh" in entities
+        times, _ = column(path, f"/world/bodies/{body}", "Transform3D:translation")
+        assert len(times) == len(results.time)
+        np.testing.assert_allclose(times, results.time, atol=1e-9)  # the timeline is simulation time (ns)
+
+
+def test_logged_displacements_are_the_results(recording):
+    t, asm, results, path, _ = recording
+    layout, q_static = Layout(asm), asm.static_state()
+    for name, gear in t.gears.items():
+        _, translation = column(path, f"/world/bodies/{name}", "Transform3D:translation")
+        i = asm.start[name]
+        lateral = (translation - layout.position[name]) @ gear.lateral_axes.T
+        recovered = q_static[i : i + 2] + (lateral - q_static[i : i + 2]) / AMPLIFICATION
+        # float32 positions of a body up to 0.6 m from the origin resolve 0.6 * 6e-8 m, before the amplification
+        tolerance = 0.6 * 6e-8 / AMPLIFICATION
+        np.testing.assert_allclose(recovered, results["q"][:, i : i + 2], rtol=0, atol=tolerance)
+
+
+def test_logged_mesh_forces_are_the_computed_ones(recording):
+    t, _, results, path, _ = recording
+    for name in t.meshes:
+        _, force = column(path, f"/plots/mesh_force/{name}", "Scalars:scalars")
+        np.testing.assert_allclose(force, results[f"mesh_force.{name}"], rtol=1e-12, atol=1e-9)
+
+
+def test_rerun_verifies_the_file_and_analytics_stay_off(recording, fresh_home):
+    _, _, _, path, _ = recording
+    result = subprocess.run(
+        [rerun_executable(), "rrd", "verify", str(path)], capture_output=True, text=True, check=False
+    )
+    assert result.returncode == 0, result.stderr
+    config = json.loads((fresh_home / ".config" / "rerun" / "analytics.json").read_text())
+    assert config["analytics_enabled"] is False  # and rerun's own CLI, run after fgmbs, kept it so
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def vulkan_available() -> bool:
+    return any(Path("/usr/share/vulkan/icd.d").glob("lvp_icd*.json"))
+
+
+def test_viewer_renders_the_machine_moving(recording, tmp_path):
+    if not vulkan_available() and os.environ.get("CI") != "true":
+        pytest.skip("no software Vulkan driver (apt-get install mesa-vulkan-drivers); CI installs it")
+    import rerun.experimental as rx
+    from PIL import Image
+
+    _, _, results, path, _ = recording
+    port = free_port()
+    viewer = subprocess.Popen(
+        [rerun_executable(), "--headless", "--bind", "127.0.0.1", "--port", str(port), "--window-size", "1400x850"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        client = None
+        for _ in range(150):
+            try:
+                client = rx.ViewerClient.connect(f"rerun+http://127.0.0.1:{port}/proxy")
+                break
+            except Exception:  # the viewer is still starting
+                time.sleep(0.2)
+        assert client is not None, "the headless viewer did not start"
+        client.open(str(path))
+        view = next(v for v in client.get_state().views if v.view_class == "3D")
+        shots = []
+        for moment in (0.005, 0.02):
+            client.set_time(TIMELINE, duration=moment, play_state="paused")
+            time.sleep(1.0)
+            shot = tmp_path / f"view_{moment}.png"
+            client.save_screenshot(str(shot), view_id=view.view_id)
+            shots.append(np.asarray(Image.open(shot).convert("RGB"), dtype=float))
+    finally:
+        viewer.terminate()
+        viewer.wait(10)
+    for image in shots:
+        r, g, b = image[..., 0], image[..., 1], image[..., 2]
+        coloured = (np.maximum(np.maximum(r, g), b) - np.minimum(np.minimum(r, g), b)) > 40  # gears are coloured,
+        assert coloured.mean() > 0.02  # the background and grid grey: at least 2 % of the view shows gears
+    assert np.abs(shots[0] - shots[1]).mean() > 0.5  # the machine moved between the two times
+    # with analytics off from the start, neither the SDK, the CLI nor the viewer queued an analytics event
+    assert not list((Path(os.environ["HOME"]) / ".local" / "share" / "rerun" / "analytics").glob("*"))
