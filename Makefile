@@ -4,7 +4,7 @@ PYTHON ?= python3
 VENV ?= .venv
 BIN = $(VENV)/bin
 
-.PHONY: demo test test-slow studies bench lint clean
+.PHONY: demo test test-slow studies bench lint clean vulkan
 
 $(BIN)/.installed: setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -15,8 +15,15 @@ $(BIN)/.installed: setup.cfg pyproject.toml
 demo: $(BIN)/.installed  ## baseline simulation of the reference machine and its load-sharing table
 	$(BIN)/fgmbs run models/fgdpsts.toml --out results/fgdpsts
 
-test: $(BIN)/.installed  ## the default test suite (physics checks, a few minutes)
+test: $(BIN)/.installed vulkan  ## the default test suite (physics checks, a few minutes)
 	$(BIN)/python -m pytest
+
+# Software Vulkan for the headless rerun viewer in the playback test (Debian's mesa-vulkan-drivers);
+# without root it is skipped and so is that one test, outside CI.
+vulkan:
+	@ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1 || \
+	  { [ "$$(id -u)" = 0 ] && apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq mesa-vulkan-drivers >/dev/null; } || \
+	  echo "note: no software Vulkan (apt-get install mesa-vulkan-drivers): the viewer screenshot test will be skipped"
 
 test-slow: $(BIN)/.installed  ## long checks behind the `slow` marker
 	$(BIN)/python -m pytest -m slow

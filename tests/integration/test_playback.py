@@ -67,7 +67,7 @@ def column(path, entity, component):
 def test_recording_holds_every_body_with_one_transform_per_sample(recording):
     import rerun.chunk as rc
 
-    t, asm, results, path, logged = recording
+    t, _, results, path, logged = recording
     entities = set(rc.RrdReader(path).store().schema().entity_paths())
     assert logged["decimation"] == 1
     for body in t.bodies:
@@ -123,7 +123,7 @@ def test_viewer_renders_the_machine_moving(recording, tmp_path):
     import rerun.experimental as rx
     from PIL import Image
 
-    _, _, results, path, _ = recording
+    _, _, _, path, _ = recording
     port = free_port()
     viewer = subprocess.Popen(
         [rerun_executable(), "--headless", "--bind", "127.0.0.1", "--port", str(port), "--window-size", "1400x850"],
@@ -136,7 +136,7 @@ def test_viewer_renders_the_machine_moving(recording, tmp_path):
             try:
                 client = rx.ViewerClient.connect(f"rerun+http://127.0.0.1:{port}/proxy")
                 break
-            except Exception:  # the viewer is still starting
+            except ConnectionError:  # the viewer is still starting
                 time.sleep(0.2)
         assert client is not None, "the headless viewer did not start"
         client.open(str(path))
@@ -158,3 +158,47 @@ def test_viewer_renders_the_machine_moving(recording, tmp_path):
     assert np.abs(shots[0] - shots[1]).mean() > 0.5  # the machine moved between the two times
     # with analytics off from the start, neither the SDK, the CLI nor the viewer queued an analytics event
     assert not list((Path(os.environ["HOME"]) / ".local" / "share" / "rerun" / "analytics").glob("*"))
+
+
+def test_bodies_turn_at_their_nominal_speed_plus_the_amplified_vibration(recording):
+    from scipy.spatial.transform import Rotation
+
+    _, asm, results, path, _ = recording
+    layout, q_static = Layout(asm), asm.static_state()
+    for body in ("O1", "O4", "O10", "load"):
+        _, quaternion = column(path, f"/world/bodies/{body}", "Transform3D:quaternion")
+        turn = Rotation.from_matrix(layout.rotation0[body]).inv() * Rotation.from_quat(quaternion)
+        rotvec = turn.as_rotvec()
+        assert np.abs(rotvec[:, :2]).max() < 1e-5  # about the body's own axis only
+        i = asm.rotation(body)
+        expected = layout.sense[body] * (
+            asm.kin.speed[body] * results.time + q_static[i] + AMPLIFICATION * (results["q"][:, i] - q_static[i])
+        ) + layout.phase.get(body, 0.0)
+        difference = np.angle(np.exp(1j * (rotvec[:, 2] - expected)))
+        assert np.abs(difference).max() < 1e-5, body  # float32 quaternions: ~1e-7 rad
+
+
+def test_cli_writes_a_recording_and_view_names_a_missing_file(tmp_path, fresh_home, capsys):
+    from fgmbs.cli import main
+    from tests.conftest import MODELS
+
+    rrd = tmp_path / "run.rrd"
+    code = main(
+        [
+            "run",
+            str(MODELS / "spur_pair.toml"),
+            "--duration",
+            "0.002",
+            "--out",
+            str(tmp_path / "out"),
+            "--rerun",
+            str(rrd),
+            "--rerun-rate",
+            "20000",
+            "--quiet",
+        ]
+    )
+    assert code == 0 and rrd.stat().st_size > 0
+    assert "logged 41 samples (every 10. step)" in capsys.readouterr().out  # 0.002 s at 5 us, decimated to 20 kHz
+    assert main(["view", str(tmp_path / "missing.rrd")]) == 2
+    assert "no such recording" in capsys.readouterr().err
