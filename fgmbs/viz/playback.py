@@ -255,26 +255,18 @@ def record(
         static=True,
     )
     bodies, shafts = _meshes(asm, layout)
-    for name, mesh in bodies.items():
-        colour = COLOURS["rotor" if name in t.rotors else t.gears[name].kind]
+    geometry = [
+        (f"world/bodies/{n}/mesh", m, COLOURS["rotor" if n in t.rotors else t.gears[n].kind]) for n, m in bodies.items()
+    ]
+    geometry += [(f"world/shafts/{n}", m, COLOURS["rotor"]) for n, m in shafts.items()]
+    for entity, mesh, colour in geometry:
         rec.log(
-            f"world/bodies/{name}/mesh",
+            entity,
             rr.Mesh3D(
                 vertex_positions=mesh.vertices,
                 triangle_indices=mesh.faces,
                 vertex_normals=mesh.vertex_normals,
                 albedo_factor=colour,
-            ),
-            static=True,
-        )
-    for name, mesh in shafts.items():
-        rec.log(
-            f"world/shafts/{name}",
-            rr.Mesh3D(
-                vertex_positions=mesh.vertices,
-                triangle_indices=mesh.faces,
-                vertex_normals=mesh.vertex_normals,
-                albedo_factor=[0.5, 0.5, 0.5],
             ),
             static=True,
         )
