@@ -3,6 +3,7 @@ viewer rendering it headless (software Vulkan) at two times."""
 
 import json
 import os
+import signal
 import socket
 import subprocess
 import time
@@ -129,6 +130,7 @@ def test_viewer_renders_the_machine_moving(recording, tmp_path):
         [rerun_executable(), "--headless", "--bind", "127.0.0.1", "--port", str(port), "--window-size", "1400x850"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
+        start_new_session=True,  # `rerun` is a Python wrapper: the viewer is its child, stopped with the group
     )
     try:
         client = None
@@ -149,7 +151,7 @@ def test_viewer_renders_the_machine_moving(recording, tmp_path):
             client.save_screenshot(str(shot), view_id=view.view_id)
             shots.append(np.asarray(Image.open(shot).convert("RGB"), dtype=float))
     finally:
-        viewer.terminate()
+        os.killpg(viewer.pid, signal.SIGTERM)
         viewer.wait(10)
     for image in shots:
         r, g, b = image[..., 0], image[..., 1], image[..., 2]
