@@ -22,16 +22,12 @@ def _overrides(pairs: list[str]) -> dict:
 
 
 def run(args) -> int:
-    from fgmbs.load_sharing import load_sharing
-    from fgmbs.physics.assembly import assemble
+    from fgmbs.pipeline import run as run_model
     from fgmbs.report import plot_coefficients, summary, table
-    from fgmbs.solve import simulate
 
     model = load_model(args.model, _overrides(args.set))
-    results = simulate(model, duration=args.duration, step=args.step, progress=not args.quiet)
-    asm = assemble(model)
-    ls = load_sharing(results, asm)
-    results.series.update({f"dlsc.{name}": series for name, series in ls.series.items()})
+    done = run_model(model, duration=args.duration, step=args.step, progress=not args.quiet)
+    results, asm, ls = done.results, done.assembly, done.load_sharing
     data = summary(results, ls, asm)
     out = Path(args.out) if args.out else Path("results") / model.name
     out.mkdir(parents=True, exist_ok=True)

@@ -35,13 +35,10 @@ STEPS = [  # (phase keys set alike, coefficient they steer, paper value)
 
 def evaluate(overrides: dict) -> dict:
     """Paper-convention coefficients of one baseline run with `overrides`."""
-    from fgmbs.load_sharing import load_sharing
     from fgmbs.model import load_model
-    from fgmbs.physics.assembly import assemble
-    from fgmbs.solve import simulate
+    from fgmbs.pipeline import run
 
-    t = load_model(MODEL, overrides)
-    ls = load_sharing(simulate(t, progress=False), assemble(t))
+    ls = run(load_model(MODEL, overrides), progress=False).load_sharing
     return {n: (p.mean, p.spread) for n, p in ls.pairs.items()}
 
 
@@ -66,12 +63,23 @@ def main() -> None:
     parser.add_argument("--check-turns", type=int, default=8, help="O10 turns averaged in the final check")
     parser.add_argument("--points", type=int, default=8, help="scan points per phase")
     parser.add_argument("--passes", type=int, default=2, help="sweeps over all steps (the steps interact)")
+    parser.add_argument(
+        "--duration",
+        type=float,
+        help="simulated time per run [s] instead of transient + turns "
+        "(with a 10 %% transient: a quick check of the procedure, not a calibration)",
+    )
     args = parser.parse_args()
     scan = np.arange(args.points) * 360.0 / args.points
     found = {}
+    run_options = {"solver.averaging_turns": args.turns}
+    check_options = {"solver.averaging_turns": args.check_turns}
+    if args.duration:
+        short = {"solver.duration_s": args.duration, "solver.transient_s": 0.1 * args.duration}
+        run_options, check_options = {**run_options, **short}, {**check_options, **short}
     with ProcessPoolExecutor(max_workers=2) as pool:
         for keys, pair, target in STEPS * args.passes:
-            cases = [{"solver.averaging_turns": args.turns, **found, **{k: float(p) for k in keys}} for p in scan]
+            cases = [{**run_options, **found, **{k: float(p) for k in keys}} for p in scan]
             results = list(pool.map(evaluate, cases))
             values = np.array([r[pair][0] for r in results])
             phase = fit_phase(scan, values, target, found.get(keys[0]))
@@ -81,7 +89,7 @@ def main() -> None:
                 f" -> {phase:.2f} deg",
                 flush=True,
             )
-        check = pool.submit(evaluate, {"solver.averaging_turns": args.check_turns, **found}).result()
+        check = pool.submit(evaluate, {**check_options, **found}).result()
     print(
         json.dumps(
             {"phases_deg": found, "check": {n: [round(m, 4), round(s, 4)] for n, (m, s) in check.items()}}, indent=1

@@ -8,7 +8,12 @@ from fgmbs.viz.gear_meshes import write_meshes
 ROOT = Path(__file__).resolve().parents[1]
 
 if __name__ == "__main__":
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", default=str(ROOT / "meshes"), help="folder to write MODEL/GEAR.ply into")
+    out = Path(parser.parse_args().out)
     for model in sorted((ROOT / "models").glob("*.toml")):
         t = load_model(model)
-        for path in write_meshes(t, ROOT / "meshes" / t.name):
-            print(path.relative_to(ROOT))
+        for path in write_meshes(t, out / t.name):
+            print(path)

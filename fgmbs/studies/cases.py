@@ -54,17 +54,16 @@ def evaluate(case: Case) -> dict:
     """Simulate one case and return its row: parameters, coefficients, pinion
     displacements, wall time and status. Never raises for a bad value or a
     diverging run: those come back as status "failed" with the error."""
-    from fgmbs.load_sharing import load_sharing
     from fgmbs.model import ModelError, load_model
-    from fgmbs.physics.assembly import assemble
-    from fgmbs.solve import SimulationDiverged, simulate
+    from fgmbs.pipeline import run
+    from fgmbs.solve import SimulationDiverged
 
     started = time.perf_counter()
     row = {"key": case.key, "case": asdict(case), "params": case.params}
     try:
         t = load_model(case.model, {**case.fixed, **case.params})
-        results = simulate(t, duration=case.duration, step=case.step, progress=False)
-        ls = load_sharing(results, assemble(t))
+        done = run(t, duration=case.duration, step=case.step, progress=False)
+        results, ls = done.results, done.load_sharing
     except (ModelError, SimulationDiverged, ValueError) as exc:
         return {**row, "status": "failed", "error": str(exc), "wall_s": time.perf_counter() - started}
     if case.histories:

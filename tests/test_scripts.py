@@ -1,0 +1,46 @@
+"""Every script in scripts/ runs (on small settings) and prints what it promises."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import trimesh
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def script(name, *args, timeout=300):
+    result = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / name), *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        check=False,
+    )
+    assert result.returncode == 0, result.stderr
+    return result.stdout
+
+
+def test_bench_prints_its_figures():
+    out = script("bench.py", "--duration", "0.01", "--repeat", "1", "--scipy-duration", "0.0005")
+    for figure in ("steps per second", "simulated seconds per wall second", "ratio Exudyn / scipy speed"):
+        assert figure in out
+
+
+def test_calibration_procedure_runs_and_reports_phases():
+    out = script("calibrate.py", "--points", "2", "--passes", "1", "--duration", "0.02")
+    report = json.loads(out[out.index("{\n") :])
+    assert set(report["phases_deg"]) == {f"gear.{g}.installation_phase_deg" for g in ("O1", "O2", "O3", "O6", "O8")}
+    assert set(report["check"]) >= {"12", "610", "810"}
+
+
+def test_mesh_script_regenerates_the_committed_meshes(tmp_path):
+    script("make_meshes.py", "--out", str(tmp_path))
+    for committed in (ROOT / "meshes").glob("*/*.ply"):
+        fresh = trimesh.load(tmp_path / committed.parent.name / committed.name, process=False)
+        stored = trimesh.load(committed, process=False)
+        assert (
+            abs(fresh.vertices - stored.vertices).max() if len(fresh.vertices) == len(stored.vertices) else 1.0
+        ) < 1e-6, committed.name
