@@ -98,3 +98,25 @@ def test_killed_sweep_resumes_without_recomputing_finished_cases(tmp_path):
         {k: v for k, v in c.items() if k != "wall_s"} for c in json.loads((folder / "table.json").read_text())["cases"]
     ]
     assert table(out) == table(fresh)
+
+
+def test_unknown_knob_or_study_is_one_sentence_and_nothing_runs(tmp_path, capsys):
+    from fgmbs.cli import main
+
+    code = main(
+        [
+            "sweep",
+            "models/spur_pair.toml",
+            "--param",
+            "backlash_um",
+            "--values",
+            "0,1",
+            "--out",
+            str(tmp_path / "s"),
+            "--quiet",
+        ]
+    )
+    assert code == 2 and "'backlash_um' is neither a knob of this model" in capsys.readouterr().err
+    assert not (tmp_path / "s").exists()
+    assert main(["study", "gearbox_noise", "--out", str(tmp_path / "t"), "--quiet"]) == 2
+    assert "unknown study 'gearbox_noise'" in capsys.readouterr().err
