@@ -307,10 +307,26 @@ def record(
     return {"log_s": time.perf_counter() - started, "samples": len(time_s), "decimation": stride}
 
 
-def spawn_viewer(port: int = 9876) -> subprocess.Popen:
-    """Start a rerun viewer that listens on 127.0.0.1:port only."""
+def spawn_viewer(port: int = 9876, headless: bool = False, wait_s: float = 30.0) -> subprocess.Popen:
+    """Start a rerun viewer that listens on 127.0.0.1:port only, and wait
+    until it accepts connections."""
+    import socket
+
     disable_analytics()
-    return subprocess.Popen([rerun_executable(), "--bind", "127.0.0.1", "--port", str(port)])
+    command = [rerun_executable(), "--bind", "127.0.0.1", "--port", str(port)] + (["--headless"] * headless)
+    viewer = subprocess.Popen(command, start_new_session=True)
+    deadline = time.monotonic() + wait_s
+    while time.monotonic() < deadline:
+        with socket.socket() as probe:
+            if probe.connect_ex(("127.0.0.1", port)) == 0:
+                return viewer
+        if viewer.poll() is not None:
+            break
+        time.sleep(0.1)
+    raise RuntimeError(
+        f"the rerun viewer did not open 127.0.0.1:{port} (exit code {viewer.poll()}); "
+        "is another program using that port? choose one with --rerun-port"
+    )
 
 
 def view(path: str | Path) -> int:

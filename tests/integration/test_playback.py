@@ -204,3 +204,28 @@ def test_cli_writes_a_recording_and_view_names_a_missing_file(tmp_path, fresh_ho
     assert "logged 41 samples (every 10. step)" in capsys.readouterr().out  # 0.002 s at 5 us, decimated to 20 kHz
     assert main(["view", str(tmp_path / "missing.rrd")]) == 2
     assert "no such recording" in capsys.readouterr().err
+
+
+def test_streaming_to_a_spawned_viewer_reaches_it(recording):
+    import rerun.experimental as rx
+
+    from fgmbs.viz.playback import spawn_viewer
+
+    _, asm, results, _, _ = recording
+    port = free_port()
+    viewer = spawn_viewer(port, headless=True)
+    try:
+        logged = record(results, asm, None, port, AMPLIFICATION, rate=2000.0)
+        client = rx.ViewerClient.connect(f"rerun+http://127.0.0.1:{port}/proxy")
+        for _ in range(50):  # the stream arrives asynchronously
+            recordings = client.get_state().recordings
+            if recordings and recordings[0].timelines:
+                break
+            time.sleep(0.2)
+        timeline = recordings[0].timelines[0]
+        last = results.time[:: logged["decimation"]][-1]  # 2 kHz: every 42nd step
+        assert logged["decimation"] == 42
+        assert timeline.name == TIMELINE and abs(timeline.end - last * 1e9) < 1  # the timeline counts whole ns
+    finally:
+        os.killpg(viewer.pid, signal.SIGTERM)
+        viewer.wait(10)
