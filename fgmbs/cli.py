@@ -40,7 +40,11 @@ def run(args) -> int:
         port = None
         if args.rerun_spawn:
             port = args.rerun_port
-            spawn_viewer(port)
+            try:
+                spawn_viewer(port)
+            except RuntimeError as exc:  # results are written already; only the live view failed
+                print(f"fgmbs: {exc}", file=sys.stderr)
+                return 4
         logged = record(results, asm, args.rerun, port, args.amplification, args.rerun_rate)
         where = args.rerun or f"the viewer on 127.0.0.1:{port}"
         print(
