@@ -34,6 +34,11 @@ def run(args) -> int:
     results.save(out / "results.npz")
     (out / "summary.json").write_text(json.dumps(data, indent=2, default=float))
     plot_coefficients(results, ls, asm, out / "dlsc.png")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(data, indent=2, default=float))
+    print(table(data, model.paper_reference))
+    print(f"\nwrote {out}/summary.json, {out}/results.npz (time histories), {out}/dlsc.png")
     if args.rerun or args.rerun_spawn:
         from fgmbs.viz.playback import record, spawn_viewer
 
@@ -51,11 +56,6 @@ def run(args) -> int:
             f"logged {logged['samples']} samples (every {logged['decimation']}. step) to {where} "
             f"in {logged['log_s']:.1f} s"
         )
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps(data, indent=2, default=float))
-    print(table(data, model.paper_reference))
-    print(f"\nwrote {out}/summary.json, {out}/results.npz (time histories), {out}/dlsc.png")
     return 0
 
 
