@@ -33,8 +33,20 @@ class Study:
 
 
 UM = (0.0, 10.0, 20.0, 30.0, 40.0, 50.0)
-NO_ECCENTRICITY = {"eccentricity_error_um": 0.0}
-NO_INSTALLATION = {"installation_error_um": 0.0}
+
+
+def _error_sweep(error: str, stage: str) -> Sweep:
+    """One error alone on one stage's gears: the other error off everywhere, this error off on the other stage."""
+    other_error = "eccentricity" if error == "installation" else "installation"
+    other_stage = "2" if stage == "1" else "1"
+    symbol, off = ("A", "E") if error == "installation" else ("E", "A")
+    return Sweep(
+        f"{error} error {symbol}, stage {'I' * int(stage)} ({off} = 0)",
+        f"{error}_error_stage{stage}_um",
+        UM,
+        {f"{other_error}_error_um": 0.0, f"{error}_error_stage{other_stage}_um": 0.0},
+    )
+
 
 STUDIES = {
     s.name: s
@@ -55,32 +67,7 @@ STUDIES = {
             "sweep",
             "error [µm]",
             1.0,
-            (
-                Sweep(
-                    "installation error A, stage I (E = 0)",
-                    "installation_error_stage1_um",
-                    UM,
-                    {**NO_ECCENTRICITY, "installation_error_stage2_um": 0.0},
-                ),
-                Sweep(
-                    "installation error A, stage II (E = 0)",
-                    "installation_error_stage2_um",
-                    UM,
-                    {**NO_ECCENTRICITY, "installation_error_stage1_um": 0.0},
-                ),
-                Sweep(
-                    "eccentricity error E, stage I (A = 0)",
-                    "eccentricity_error_stage1_um",
-                    UM,
-                    {**NO_INSTALLATION, "eccentricity_error_stage2_um": 0.0},
-                ),
-                Sweep(
-                    "eccentricity error E, stage II (A = 0)",
-                    "eccentricity_error_stage2_um",
-                    UM,
-                    {**NO_INSTALLATION, "eccentricity_error_stage1_um": 0.0},
-                ),
-            ),
+            tuple(_error_sweep(error, stage) for error in ("installation", "eccentricity") for stage in ("1", "2")),
         ),
         Study(
             "backlash",

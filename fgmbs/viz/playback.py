@@ -95,19 +95,15 @@ class Layout:
             else:
                 self.local_z[g.name] = g.axis
             self.position[g.name] = g.centre
-        for s in t.shafts:
-            for rotor, partner in ((s.a, s.b), (s.b, s.a)):
-                if rotor in t.rotors and partner in t.gears:
-                    g = t.gears[partner]
-                    side = 1.0 if (g.centre - centroid) @ g.axis >= 0 else -1.0  # away from the gearbox
-                    self.local_z[rotor] = g.axis
-                    self.position[rotor] = g.centre + side * (ROTOR_OFFSET + g.face_width) * g.axis
+        # a rotor sits on the axis of the gear its shaft joins, away from the gearbox, and turns like it
+        self.partner = {r: next(s.b if s.a == r else s.a for s in t.shafts if r in (s.a, s.b)) for r in t.rotors}
+        for rotor, partner in self.partner.items():
+            g = t.gears[partner]
+            side = 1.0 if (g.centre - centroid) @ g.axis >= 0 else -1.0
+            self.local_z[rotor] = g.axis
+            self.position[rotor] = g.centre + side * (ROTOR_OFFSET + g.face_width) * g.axis
         self.rotation0 = {b: _frame(z) for b, z in self.local_z.items()}
-        self.sense = {b: float(np.sign(kin.spin[b] @ self.local_z[b])) if b in kin.spin else 1.0 for b in self.local_z}
-        for s in t.shafts:  # a rotor turns like the gear on its shaft
-            for rotor, partner in ((s.a, s.b), (s.b, s.a)):
-                if rotor in t.rotors and partner in t.gears:
-                    self.sense[rotor] = self.sense[partner]
+        self.sense = {b: float(np.sign(kin.spin[self.partner.get(b, b)] @ z)) for b, z in self.local_z.items()}
         self.phase = self._tooth_phases()
 
     def _angle_at(self, gear, point) -> float:
@@ -168,8 +164,7 @@ def _meshes(asm, layout):
 
     t = asm.transmission
     bodies = {g.name: load_or_make(g, mesh_folder(t)) for g in t.gears.values()}
-    for rotor in t.rotors:
-        partner = next(s.b if s.a == rotor else s.a for s in t.shafts if rotor in (s.a, s.b))
+    for rotor, partner in layout.partner.items():
         g = t.gears[partner]
         bodies[rotor] = cylinder_mesh(0.4 * g.pitch_radius, 1.5 * g.face_width)
     shafts = {}
