@@ -31,8 +31,9 @@ test-slow: $(BIN)/.installed  ## long checks behind the `slow` marker
 studies: $(BIN)/.installed  ## every study of the paper: figures, tables, results/studies/report.md
 	$(BIN)/python scripts/studies/all
 
-bench: $(BIN)/.installed  ## speed of the baseline model against the scipy reference
+bench: $(BIN)/.installed  ## speed of the baseline model against the scipy reference, and of the LTCA
 	$(BIN)/python scripts/bench.py
+	$(BIN)/python scripts/bench_ltca.py
 
 lint: $(BIN)/.installed  ## ruff lint and format check
 	$(BIN)/ruff check fgmbs tests scripts

@@ -119,6 +119,31 @@ def study(args) -> int:
     return 0
 
 
+def stiffness(args) -> int:
+    import time
+
+    from fgmbs.model.ltca_cache import transmission_stiffness
+    from fgmbs.report import stiffness_summary, stiffness_table
+
+    started = time.perf_counter()
+    model = load_model(args.model, _overrides(args.set))
+    data = stiffness_summary(model, transmission_stiffness(model))
+    data["wall_s"] = time.perf_counter() - started
+    print(stiffness_table(data))
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(data, indent=2))
+        print(f"wrote {args.json}")
+    if args.plot:
+        from fgmbs.viz.study_figures import plot_stiffness
+
+        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+        curves = {n: [v * 1e3 for v in p["stiffness_N_per_mm"]] for n, p in data["pairs"].items()}
+        plot_stiffness(curves, args.plot, model.paper_reference.get("stiffness_range_N_per_mm"), f"{model.name}: LTCA")
+        print(f"wrote {args.plot}")
+    return 0
+
+
 def view(args) -> int:
     from fgmbs.viz.playback import view as open_viewer
 
@@ -159,6 +184,13 @@ def main(argv: list[str] | None = None) -> int:
         help="scale of the vibration (motion about the static state) in the playback",
     )
     p.set_defaults(func=run)
+
+    p = sub.add_parser("stiffness", help="mesh stiffness of every pair by loaded tooth contact analysis")
+    p.add_argument("model", help="model file, e.g. models/fgdpsts.toml")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="a knob or dotted model key")
+    p.add_argument("--json", metavar="FILE", help="write the curves and their summary as JSON")
+    p.add_argument("--plot", metavar="FILE.png", help="plot every curve over one mesh cycle")
+    p.set_defaults(func=stiffness)
 
     p = sub.add_parser("view", help="open a recording in the rerun viewer")
     p.add_argument("recording", help="a .rrd file written by fgmbs run --rerun")

@@ -114,3 +114,72 @@ def plot_coefficients(results: Results, ls: LoadSharing, asm: Assembly, path: st
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def stiffness_summary(t, pairs: dict) -> dict:
+    """JSON-ready LTCA summary of every pair ({name: PairStiffness}): stiffness over
+    the mesh cycle [N/mm], contact ratios, the fit of the loaded transmission
+    error, the face-gear radii, the paper's range where the model file gives one."""
+    ranges = t.paper_reference.get("stiffness_range_N_per_mm", {})
+    out = {"model": t.name, "source": t.source, "pairs": {}}
+    for name, r in pairs.items():
+        k = r.stiffness / 1e3
+        entry = {
+            "min_N_per_mm": float(k.min()),
+            "mean_N_per_mm": float(k.mean()),
+            "max_N_per_mm": float(k.max()),
+            "contact_ratio": r.contact_ratio,
+            "profile_contact_ratio": r.profile_contact_ratio,
+            "overlap_ratio": r.overlap_ratio,
+            "nominal_torque_Nm": r.torque,
+            "model_uses": t.meshes[name].stiffness.source,
+            "positions": r.positions.tolist(),
+            "stiffness_N_per_mm": k.tolist(),
+            "fit": {"a_rad": r.a.tolist(), "b_rad_per_Nm": r.b.tolist(), "c_rad_per_Nm_2_3": r.c.tolist()},
+        }
+        if name in ranges:
+            entry["paper_range_N_per_mm"] = list(ranges[name])
+        if r.face_gear is not None:
+            g = r.face_gear
+            entry["face_gear_mm"] = {
+                "undercut_limit": g.undercut_radius * 1e3,
+                "pointing_limit": g.pointing_radius * 1e3,
+                "inner_radius": g.inner_radius * 1e3,
+                "outer_radius": g.outer_radius * 1e3,
+                "contact_inner": g.contact_inner * 1e3,
+                "contact_outer": g.contact_outer * 1e3,
+                "torque_radius": g.pitch_radius * 1e3,
+            }
+        out["pairs"][name] = entry
+    return out
+
+
+def stiffness_table(data: dict) -> str:
+    """The LTCA summary as a table; face-gear radii below it."""
+    lines = [
+        (
+            f"{'pair':6} {'min':>10} {'mean':>10} {'max':>10} [N/mm]  {'eps':>5} {'eps_a':>5} {'eps_b':>5}"
+            f"   {'paper range [N/mm]':>19}  mean/paper   model uses"
+        )
+    ]
+    notes = []
+    for name, p in data["pairs"].items():
+        paper, ratio = "", ""
+        if "paper_range_N_per_mm" in p:
+            low, high = p["paper_range_N_per_mm"]
+            paper = f"{low:.3g}–{high:.3g}"
+            ratio = f"{p['mean_N_per_mm'] / (0.5 * (low + high)):.2f}"
+        lines.append(
+            f"{name:6} {p['min_N_per_mm']:10.4g} {p['mean_N_per_mm']:10.4g} {p['max_N_per_mm']:10.4g}"
+            f"         {p['contact_ratio']:5.2f} {p['profile_contact_ratio']:5.2f} {p['overlap_ratio']:5.2f}"
+            f"   {paper:>19}  {ratio:>10}   {p['model_uses']}"
+        )
+        if "face_gear_mm" in p:
+            g = p["face_gear_mm"]
+            notes.append(
+                f"face gear of pair {name}: undercut limit {g['undercut_limit']:.2f} mm, pointing limit "
+                f"{g['pointing_limit']:.2f} mm; face width {g['inner_radius']:.2f}–{g['outer_radius']:.2f} mm, "
+                f"engaged by the pinion {g['contact_inner']:.2f}–{g['contact_outer']:.2f} mm; "
+                f"torque-force radius {g['torque_radius']:.2f} mm"
+            )
+    return "\n".join(lines + [""] + notes if notes else lines)

@@ -5,8 +5,8 @@ models/fgdpsts.toml with the record of how they were found.
 The phases of the installation errors are unknowns of the paper (spec
 section 5). They are fitted in steps, each a phase (or a pair of phases set
 alike) against the coefficient it mainly steers: O1 for the stage-I split
-12/13 (its reach alone ends above the paper's value), then the face gears
-O2 and O3 together for the rest of it, O6 for pinion O4's split 610/710 and
+12/13, then the face gears O2 and O3 together (O1's reach alone may end short
+of the paper's value), O6 for pinion O4's split 610/710 and
 O8 for pinion O5's split 810/910. Each step scans its phase over a full turn
 with the phases found before it in place, fits the scan with a two-harmonic
 Fourier series (the coefficients are periodic in the phase) and takes the

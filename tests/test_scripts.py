@@ -29,6 +29,12 @@ def test_bench_prints_its_figures():
         assert figure in out
 
 
+def test_ltca_bench_prints_its_figures():
+    out = script("bench_ltca.py")
+    for figure in ("every pair computed on its own", "from scratch", "from the cache", "10 pairs"):
+        assert figure in out
+
+
 def test_calibration_procedure_runs_and_reports_phases():
     out = script("calibrate.py", "--points", "2", "--passes", "1", "--duration", "0.02")
     report = json.loads(out[out.index("{\n") :])

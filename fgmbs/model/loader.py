@@ -14,7 +14,7 @@ import json
 import math
 import tomllib
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -36,9 +36,11 @@ from fgmbs.model.transmission import (
     StiffnessCurve,
     Transmission,
 )
+from fgmbs.physics.ltca import LtcaSettings
 from fgmbs.physics.stiffness_curve import rectangular_curve
 
 GEAR_KINDS = ("spur", "helical", "face")
+STIFFNESS_KINDS = ("ltca", "table", "constant", "rectangular")
 LIST_TABLES = ("gear", "rotor", "mesh", "bearing", "spline", "shaft", "load_sharing")
 CENTRE_TOLERANCE = 0.01 * units.MM  # [m] allowed mismatch of a centre distance and the pitch radii
 
@@ -117,6 +119,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "eccentricity_phase_deg": Key("float", units.DEG, 0.0),
         "installation_um": Key("float", units.UM, 0.0, nonneg, "an error amplitude >= 0"),
         "installation_phase_deg": Key("float", units.DEG, 0.0),
+        "youngs_modulus_GPa": Key("float", units.GPA, 206.0 * units.GPA, positive, "a positive Young's modulus"),
+        "poisson_ratio": Key("float", 1.0, 0.3, lambda v: 0 <= v < 0.5, "a Poisson ratio between 0 and 0.5"),
+        "inner_radius_mm": Key("float", units.MM, OPTIONAL, positive, "a positive radius"),
     },
     "rotor": {
         "name": Key("str"),
@@ -134,8 +139,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "stiffness": {
         "kind": Key(
             "str",
-            check=lambda v: v in ("constant", "rectangular", "table"),
-            expect="one of constant, rectangular, table",
+            check=lambda v: v in STIFFNESS_KINDS,
+            expect=f"one of {', '.join(STIFFNESS_KINDS)}",
         ),
         "value_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
         "min_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
@@ -143,6 +148,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "mean_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
         "edge_fraction": Key("float", 1.0, 0.05, lambda v: 0 < v < 0.5, "a fraction of the cycle between 0 and 0.5"),
         "samples": Key("int", 1, 64, lambda v: v >= 4, "at least 4 samples"),
+        "slices": Key("int", 1, 20, lambda v: v >= 2, "at least 2 slices across the face width"),
+        "tip_relief_um": Key("float", units.UM, 0.0, nonneg, "a tip relief >= 0"),
+        "tip_relief_length_mm": Key("float", units.MM, 0.0, nonneg, "a relief length >= 0"),
         "values_N_per_mm": Key("floats", units.N_PER_MM, OPTIONAL, all_positive, "a list of positive stiffnesses"),
         "source": Key("str", default=""),
     },
@@ -260,6 +268,7 @@ def _si_name(key: str) -> str:
         "_um",
         "_deg",
         "_rpm",
+        "_GPa",
         "_W",
         "_s",
         "_cycles",
@@ -406,6 +415,8 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
             r.fail(
                 f"[[gear]] '{d['name']}' key 'helix_angle_deg'", 'a spur gear has helix angle 0; use kind = "helical"'
             )
+        if d["inner_radius"] is not None and d["kind"] != "face":
+            r.fail(f"[[gear]] '{d['name']}' key 'inner_radius_mm'", "only a face gear has an inner radius")
         if d["axis"] in d["lateral_dofs"] and d["kind"] != "face":
             r.fail(
                 f"[[gear]] '{d['name']}' key 'lateral_dofs'",
@@ -498,11 +509,17 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
         paper_reference=raw.get("paper", {}),
     )
     _check_topology(r, t)
-    return t
+    return _resolve_ltca(r, t)
 
 
-def _stiffness(r: _Reader, raw: dict, where: str) -> StiffnessCurve:
+def _stiffness(r: _Reader, raw: dict, where: str) -> StiffnessCurve | LtcaSettings:
+    """The curve of a stiffness table, or the settings of an LTCA that needs the
+    whole transmission (`_resolve_ltca`)."""
     d = r.table(raw, "stiffness", where)
+    if d["kind"] == "ltca":
+        if d["tip_relief"] > 0 and d["tip_relief_length"] <= 0:
+            r.fail(where, "a tip relief needs its length along the line of action, tip_relief_length_mm > 0")
+        return LtcaSettings(d["samples"], d["slices"], d["tip_relief"], d["tip_relief_length"])
     need = {"constant": ("value",), "rectangular": ("min", "max", "mean"), "table": ("values",)}[d["kind"]]
     for key in need:
         if d[key] is None:
@@ -519,6 +536,27 @@ def _stiffness(r: _Reader, raw: dict, where: str) -> StiffnessCurve:
         )
     values = rectangular_curve(d["min"], d["max"], d["mean"], d["samples"], d["edge_fraction"])
     return StiffnessCurve(values, d["source"] or "rectangular")
+
+
+def _resolve_ltca(r: _Reader, t: Transmission) -> Transmission:
+    """Replace every LTCA request by the curve computed at the mesh's nominal load."""
+    from fgmbs.model import ltca_cache
+    from fgmbs.physics.kinematics import kinematics
+
+    requests = {n: m.stiffness for n, m in t.meshes.items() if isinstance(m.stiffness, LtcaSettings)}
+    if not requests:
+        return t
+    kin = kinematics(t)
+    meshes = dict(t.meshes)
+    for name, settings in requests.items():
+        m = t.meshes[name]
+        try:
+            result = ltca_cache.pair_stiffness(t.gears[m.driver], t.gears[m.driven], kin.nominal_force[name], settings)
+        except ValueError as exc:
+            r.fail(f"[[mesh]] '{name}' table 'stiffness'", f"the LTCA cannot be made: {exc}")
+        curve = StiffnessCurve(result.stiffness, f"LTCA ({len(result.stiffness)} positions)", result)
+        meshes[name] = replace(m, stiffness=curve)
+    return replace(t, meshes=meshes)
 
 
 def _check_knobs(r: _Reader, knobs: Any) -> None:

@@ -6,6 +6,7 @@ functions and the Exudyn builder read them."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -38,6 +39,9 @@ class Gear:
     eccentricity_phase: float = 0.0  # [rad]
     installation: float = 0.0  # [m]
     installation_phase: float = 0.0  # [rad]
+    youngs_modulus: float = 206e9  # [Pa]
+    poisson_ratio: float = 0.3
+    inner_radius: float | None = None  # face gear: inner radius of the face width [m]; None: centred between limits
 
     @property
     def pitch_radius(self) -> float:
@@ -66,6 +70,7 @@ class StiffnessCurve:
 
     values: np.ndarray  # [N/m]
     source: str  # how the curve was obtained (for reports)
+    ltca: Any = None  # the fgmbs.physics.ltca.PairStiffness it came from (fit a, b, c, contact ratio), if any
 
     @property
     def mean(self) -> float:

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fgmbs.model.transmission import Gear, ModelError, Transmission
+from fgmbs.physics.involute import transverse_pressure_angle
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -20,12 +21,6 @@ def _unit(v: np.ndarray) -> np.ndarray:
 def _perp(v: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """Component of v perpendicular to a unit axis."""
     return v - (v @ axis) * axis
-
-
-def transverse_pressure_angle(gear: Gear) -> float:
-    """alpha_t = atan(tan alpha_n / cos beta) [rad] (ISO 21771); alpha_n for
-    spur and face gears."""
-    return float(np.arctan(np.tan(gear.pressure_angle) / np.cos(gear.helix_angle)))
 
 
 def _face_pair(a: Gear, b: Gear) -> tuple[Gear, Gear] | None:

@@ -27,21 +27,21 @@ def run_study(
 ) -> dict:
     """Run one study; return {"name", "title", "figure", "reading", "wall_s"}."""
     from fgmbs.model import load_model
-    from fgmbs.physics.assembly import assemble
     from fgmbs.viz.study_figures import plot_histories, plot_stiffness, plot_sweeps
 
     folder = Path(out) / study.name
     folder.mkdir(parents=True, exist_ok=True)
     figure = folder / f"{study.name}.png"
     if study.kind == "stiffness":
-        asm = assemble(load_model(model))
-        plot_stiffness(asm, figure)
+        t = load_model(model)
+        curves = {name: mesh.stiffness.values for name, mesh in t.meshes.items()}
+        plot_stiffness(curves, figure, t.paper_reference.get("stiffness_range_N_per_mm"))
         return {
             "name": study.name,
             "title": study.title,
             "figure": figure,
             "wall_s": 0.0,
-            "reading": _stiffness_reading(asm),
+            "reading": _stiffness_reading(t),
         }
     if grid == "reduced":
         study, run_fixed, duration = reduced(study), dict(REDUCED_RUN), REDUCED_DURATION
@@ -123,9 +123,9 @@ def _reading(study: Study, sweeps) -> str:
     return "\n".join(f"- {line}" for line in lines)
 
 
-def _stiffness_reading(asm) -> str:
+def _stiffness_reading(t) -> str:
     lines = []
-    for name, mesh in asm.transmission.meshes.items():
+    for name, mesh in t.meshes.items():
         v = mesh.stiffness.values / 1e3
         lines.append(f"- {name}: {v.min():.4g}–{v.max():.4g} N/mm, mean {v.mean():.4g} N/mm ({mesh.stiffness.source})")
     return "\n".join(lines)

@@ -10,27 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-ADDENDUM = 1.0  # x normal module
-DEDENDUM = 1.25  # x normal module
-BORE = 0.35  # bore radius / root radius
-
-
-def involute(angle):
-    """inv(a) = tan a - a [rad]."""
-    return np.tan(angle) - angle
-
-
-def gear_radii(gear) -> dict:
-    """Transverse pitch, base, tip and root radius [m] of a cylindrical gear."""
-    from fgmbs.physics.kinematics import transverse_pressure_angle
-
-    r_p = gear.pitch_radius
-    return {
-        "pitch": r_p,
-        "base": r_p * np.cos(transverse_pressure_angle(gear)),
-        "tip": r_p + ADDENDUM * gear.module,
-        "root": r_p - DEDENDUM * gear.module,
-    }
+from fgmbs.physics.involute import ADDENDUM, DEDENDUM, half_thickness_angle, radii
 
 
 def transverse_outline(gear, points_per_flank: int = 6) -> np.ndarray:
@@ -38,31 +18,21 @@ def transverse_outline(gear, points_per_flank: int = 6) -> np.ndarray:
     increasing: per tooth the right flank root to tip, the tip land, the left
     flank tip to root and a point mid-way along the root; tooth thickness half
     the circular pitch at the pitch circle (no backlash)."""
-    from fgmbs.physics.kinematics import transverse_pressure_angle
-
-    r = gear_radii(gear)
-    alpha_t = transverse_pressure_angle(gear)
-    half_pitch_angle = np.pi / (2 * gear.teeth)
-
-    def half_thickness(radius):
-        """Half the tooth thickness as an angle at `radius` (involute above the base circle, radial below)."""
-        radius = np.maximum(radius, r["base"])
-        return half_pitch_angle + involute(alpha_t) - involute(np.arccos(r["base"] / radius))
-
+    r = radii(gear)
     # below the base circle the flank runs to the root through one fillet point, a fifth of the way into the
     # tooth space (a radial flank would repeat an angle, which the ring triangulation cannot take)
-    start = max(r["root"], r["base"])
-    radii = np.linspace(start, r["tip"], points_per_flank)
-    psi = half_thickness(radii)
-    if r["root"] < start:
-        radii = np.concatenate([[r["root"]], radii])
+    start = max(r.root, r.base)
+    radius = np.linspace(start, r.tip, points_per_flank)
+    psi = half_thickness_angle(gear, radius)
+    if r.root < start:
+        radius = np.concatenate([[r.root], radius])
         psi = np.concatenate([[psi[0] + 0.2 * (np.pi / gear.teeth - psi[0])], psi])
     points = []
     for k in range(gear.teeth):
         centre = 2 * np.pi * k / gear.teeth
-        right = [(rad, centre - a) for rad, a in zip(radii, psi)]
-        left = [(rad, centre + a) for rad, a in zip(radii[::-1], psi[::-1])]
-        points += right + left + [(r["root"], centre + np.pi / gear.teeth)]
+        right = [(rad, centre - a) for rad, a in zip(radius, psi)]
+        left = [(rad, centre + a) for rad, a in zip(radius[::-1], psi[::-1])]
+        points += right + left + [(r.root, centre + np.pi / gear.teeth)]
     rad, ang = np.array(points).T
     return np.column_stack([rad * np.cos(ang), rad * np.sin(ang)])
 
@@ -101,7 +71,7 @@ def cylindrical_gear_mesh(gear, layers: int = 9):
     z tan(beta) / r_p) of the gear's face width, centred on z = 0."""
     outline = transverse_outline(gear)
     angle = np.arctan2(outline[:, 1], outline[:, 0])
-    bore = BORE * gear_radii(gear)["root"] * np.column_stack([np.cos(angle), np.sin(angle)])
+    bore = radii(gear).bore * np.column_stack([np.cos(angle), np.sin(angle)])
     heights = np.linspace(-gear.face_width / 2, gear.face_width / 2, layers if gear.helix_angle else 2)
     outer, inner = [], []
     for z in heights:
@@ -113,14 +83,14 @@ def cylindrical_gear_mesh(gear, layers: int = 9):
     return _ring_mesh(outer, inner, heights)
 
 
-def face_gear_mesh(gear, base_thickness: float | None = None):
-    """Face gear: an annulus of the face width around the pitch radius with
-    straight radial teeth on its +z face (a trapezoid per pitch: root, flank,
-    tip, flank in equal quarters), pitch plane at z = 0."""
+def face_gear_mesh(gear, r_in: float, r_out: float, base_thickness: float | None = None):
+    """Face gear: an annulus from r_in to r_out [m] (the face width between
+    Litvin's limits, fgmbs.physics.face_gear) with straight radial teeth on its
+    +z face (a trapezoid per pitch: root, flank, tip, flank in equal quarters),
+    pitch plane at z = 0."""
     import trimesh
 
     m, z = gear.module, gear.teeth
-    r_in, r_out = gear.pitch_radius - gear.face_width / 2, gear.pitch_radius + gear.face_width / 2
     base = base_thickness or 4 * m
     bottom = -DEDENDUM * m - base
     profile_angle = (np.arange(4 * z) + 0.5) * 2 * np.pi / (4 * z)
@@ -143,8 +113,16 @@ def face_gear_mesh(gear, base_thickness: float | None = None):
     return mesh
 
 
-def gear_mesh(gear):
-    return face_gear_mesh(gear) if gear.kind == "face" else cylindrical_gear_mesh(gear)
+def gear_mesh(gear, transmission):
+    """The gear's mesh; a face gear takes its radii from the pinion it meshes with."""
+    if gear.kind != "face":
+        return cylindrical_gear_mesh(gear)
+    from fgmbs.physics.face_gear import face_gear_geometry
+
+    mesh = next(m for m in transmission.meshes.values() if gear.name in (m.driver, m.driven))
+    pinion = transmission.gears[mesh.driven if mesh.driver == gear.name else mesh.driver]
+    geometry = face_gear_geometry(pinion, gear)
+    return face_gear_mesh(gear, geometry.inner_radius, geometry.outer_radius)
 
 
 def cylinder_mesh(radius: float, length: float):
@@ -159,12 +137,12 @@ def mesh_folder(transmission) -> Path:
     return Path(transmission.source).resolve().parents[1] / "meshes" / transmission.name
 
 
-def load_or_make(gear, folder: Path):
+def load_or_make(gear, transmission):
     """The gear's mesh from meshes/ when it is there (scripts/make_meshes.py writes it), else made now."""
     import trimesh
 
-    path = folder / f"{gear.name}.ply"
-    return trimesh.load(path, process=False) if path.exists() else gear_mesh(gear)
+    path = mesh_folder(transmission) / f"{gear.name}.ply"
+    return trimesh.load(path, process=False) if path.exists() else gear_mesh(gear, transmission)
 
 
 def write_meshes(transmission, folder: str | Path) -> list[Path]:
@@ -174,6 +152,6 @@ def write_meshes(transmission, folder: str | Path) -> list[Path]:
     paths = []
     for gear in transmission.gears.values():
         path = folder / f"{gear.name}.ply"
-        gear_mesh(gear).export(path)
+        gear_mesh(gear, transmission).export(path)
         paths.append(path)
     return paths

@@ -160,10 +160,10 @@ class Layout:
 
 def _meshes(asm, layout):
     """Geometry of every body (gear meshes, rotor and shaft cylinders)."""
-    from fgmbs.viz.gear_meshes import cylinder_mesh, load_or_make, mesh_folder
+    from fgmbs.viz.gear_meshes import cylinder_mesh, load_or_make
 
     t = asm.transmission
-    bodies = {g.name: load_or_make(g, mesh_folder(t)) for g in t.gears.values()}
+    bodies = {g.name: load_or_make(g, t) for g in t.gears.values()}
     for rotor, partner in layout.partner.items():
         g = t.gears[partner]
         bodies[rotor] = cylinder_mesh(0.4 * g.pitch_radius, 1.5 * g.face_width)

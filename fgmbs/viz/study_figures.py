@@ -88,25 +88,36 @@ def plot_histories(study, items: list[tuple], path: str | Path) -> Path:
     return Path(path)
 
 
-def plot_stiffness(asm, path: str | Path) -> Path:
-    """Every mesh's stiffness over one mesh cycle [N/mm], one line per distinct curve."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(8, 4))
-    shown = {}
-    for name, mesh in asm.transmission.meshes.items():
-        key = tuple(np.round(mesh.stiffness.values, 3))
-        shown.setdefault(key, []).append(name)
-    position = np.linspace(0.0, 1.0, 401)
+def plot_stiffness(
+    curves: dict[str, np.ndarray], path: str | Path, ranges: dict | None = None, title: str = ""
+) -> Path:
+    """Mesh stiffness [N/mm] against mesh position over one cycle, as the paper's
+    stiffness figure draws it: one panel per class of pairs with equal curves,
+    `curves` {pair: samples [N/m]}, with the published range {pair: (min, max) [N/mm]}
+    shaded where given."""
     from fgmbs.physics.stiffness_curve import periodic_interp
 
-    for names in shown.values():
-        values = asm.transmission.meshes[names[0]].stiffness.values
-        ax.plot(position, periodic_interp(values, position) / 1e3, label=", ".join(names))
-    ax.set_xlabel("mesh position [cycles]")
-    ax.set_ylabel("mesh stiffness [N/mm]")
-    ax.set_yscale("log")
-    ax.legend(fontsize=8)
-    ax.set_title("Mesh stiffness over one mesh cycle")
+    plt = _pyplot()
+    classes: dict[tuple, list[str]] = {}
+    for name, values in curves.items():
+        classes.setdefault(tuple(np.round(np.asarray(values) / 1e3, 1)), []).append(name)
+    fig, axes = plt.subplots(1, len(classes), figsize=(4.2 * len(classes), 3.6), squeeze=False)
+    position = np.linspace(0.0, 1.0, 401)
+    for ax, names in zip(axes[0], classes.values()):
+        values = np.asarray(curves[names[0]])
+        ax.plot(position, periodic_interp(values, position) / 1e3, lw=1.8, label="fgmbs")
+        if ranges and names[0] in ranges:
+            low, high = ranges[names[0]]
+            ax.axhspan(low, high, color="tab:orange", alpha=0.25, label="paper range")
+        ax.set_title(", ".join(names), fontsize=10)
+        ax.set_xlabel("mesh position [cycles]")
+        ax.set_xlim(0, 1)
+        ax.ticklabel_format(axis="y", style="sci", scilimits=(0, 0))
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_ylabel("mesh stiffness [N/mm]")
+    axes[0, 0].legend(fontsize=8)
+    if title:
+        fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

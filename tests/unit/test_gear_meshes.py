@@ -7,7 +7,9 @@ import trimesh
 
 from fgmbs.model import load_model
 from fgmbs.physics.assembly import assemble
-from fgmbs.viz.gear_meshes import ADDENDUM, DEDENDUM, gear_mesh, gear_radii, load_or_make, mesh_folder
+from fgmbs.physics.face_gear import face_gear_geometry
+from fgmbs.physics.involute import ADDENDUM, DEDENDUM, radii
+from fgmbs.viz.gear_meshes import gear_mesh, load_or_make, mesh_folder
 from fgmbs.viz.playback import Layout
 from tests.conftest import MODELS
 
@@ -32,7 +34,7 @@ def tips(angles: np.ndarray) -> int:
 @pytest.mark.parametrize("path,name", GEARS, ids=[f"{p.stem}-{n}" for p, n in GEARS])
 def test_mesh_is_a_watertight_gear_of_the_model(models, path, name):
     gear = models[path].gears[name]
-    mesh = load_or_make(gear, mesh_folder(models[path]))
+    mesh = load_or_make(gear, models[path])
     assert mesh.is_watertight and mesh.is_volume
     v = mesh.vertices
     radius, angle = np.hypot(v[:, 0], v[:, 1]), np.arctan2(v[:, 1], v[:, 0])
@@ -40,7 +42,11 @@ def test_mesh_is_a_watertight_gear_of_the_model(models, path, name):
         top = v[:, 2] > v[:, 2].max() - 1e-6  # 1 um: the float32 of the PLY file
         outer = top & (radius > radius.max() - 1e-6)
         assert tips(angle[outer]) == gear.teeth
-        pitch = 0.5 * (radius[top].min() + radius[top].max())  # teeth span the face width about the pitch radius
+        face = face_radii(models[path], gear)  # the teeth span the face width between Litvin's limits
+        assert radius[top].min() == pytest.approx(face.inner_radius, abs=1e-5)
+        assert radius[top].max() == pytest.approx(face.outer_radius, abs=1e-5)
+        assert face.inner_radius < gear.pitch_radius < face.outer_radius
+        return
     else:
         bottom = v[:, 2] < v[:, 2].min() + 1e-6  # one transverse section (helical tips turn along the face)
         tip = bottom & (radius > radius.max() - 1e-6)
@@ -54,22 +60,28 @@ def test_committed_meshes_match_the_model(models, path, name):
     # meshes/ must be what scripts/make_meshes.py makes from the model file today
     gear = models[path].gears[name]
     stored = trimesh.load(mesh_folder(models[path]) / f"{name}.ply", process=False)
-    fresh = gear_mesh(gear)
+    fresh = gear_mesh(gear, models[path])
     assert stored.vertices.shape == fresh.vertices.shape
     assert np.abs(stored.vertices - fresh.vertices).max() < 1e-6  # PLY keeps float32: 1e-7 relative
 
 
-def solid_below_tooth_zone(gear, local: np.ndarray) -> np.ndarray:
+def face_radii(t, gear):
+    pinion = next(t.gears[m.driver] for m in t.meshes.values() if m.driven == gear.name)
+    return face_gear_geometry(pinion, gear)
+
+
+def solid_below_tooth_zone(t, gear, local: np.ndarray) -> np.ndarray:
     """Which points (gear frame) lie inside the gear body proper, not its tooth zone."""
     r = np.hypot(local[:, 0], local[:, 1])
     if gear.kind == "face":
-        inside_ring = (r > gear.pitch_radius - gear.face_width / 2) & (r < gear.pitch_radius + gear.face_width / 2)
+        face = face_radii(t, gear)
+        inside_ring = (r > face.inner_radius) & (r < face.outer_radius)
         return (
             inside_ring
             & (local[:, 2] < -DEDENDUM * gear.module - 1e-9)
             & (local[:, 2] > -DEDENDUM * gear.module - 4 * gear.module)
         )
-    return (r < gear_radii(gear)["root"] - 1e-9) & (np.abs(local[:, 2]) < gear.face_width / 2)
+    return (r < radii(gear).root - 1e-9) & (np.abs(local[:, 2]) < gear.face_width / 2)
 
 
 @pytest.mark.parametrize("path", MODEL_FILES, ids=[p.stem for p in MODEL_FILES])
@@ -78,11 +90,11 @@ def test_no_two_gears_interpenetrate_beyond_their_tooth_zones(models, path):
     layout = Layout(assemble(t))
     world = {}
     for name, gear in t.gears.items():
-        mesh = gear_mesh(gear)
+        mesh = gear_mesh(gear, t)
         world[name] = mesh.vertices @ layout.rotation0[name].T + layout.position[name]
     for a in t.gears:
         for b, gear in t.gears.items():
             if a == b:
                 continue
             local = (world[a] - layout.position[b]) @ layout.rotation0[b]
-            assert not solid_below_tooth_zone(gear, local).any(), f"{a} enters the body of {b}"
+            assert not solid_below_tooth_zone(t, gear, local).any(), f"{a} enters the body of {b}"

@@ -1,0 +1,162 @@
+"""Parts of the LTCA: face-gear geometry, the contact solver, the tooth
+compliance, the cache, the model-file keys and the command line."""
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from fgmbs.cli import main
+from fgmbs.model import ModelError, load_model, ltca_cache
+from fgmbs.physics import involute, ltca
+from fgmbs.physics.face_gear import face_gear_geometry
+from fgmbs.physics.tooth_compliance import beam_compliance, plane_strain_modulus
+from tests.unit.test_model_validation import broken
+
+
+@pytest.fixture(scope="module")
+def reference():
+    from tests.conftest import MODELS
+
+    return load_model(MODELS / "fgdpsts.toml")
+
+
+def test_face_gear_limits_and_tooth(reference):
+    """Litvin's face gear of O1/O2 (shaper = pinion, 29 teeth, m = 3 mm): the
+    pitch radius m N2 / 2 = 285 mm rolls with the shaper's pitch circle, so there
+    the pressure angle is the shaper's 20 deg and the tooth as thick as the
+    shaper's space, pi m / 2; at the undercut limit the shaper's line of action
+    touches its base circle exactly on the face-gear tip plane; at the pointing
+    limit the tip thickness is zero; the pressure angle grows outward. Centred
+    on the 46 mm pinion (262-308 mm) the 40 mm face would start at 265 mm, inside
+    the undercut limit, so it starts at the limit; the pinion engages it up to
+    its own end at 308 mm."""
+    pinion, face = reference.gears["O1"], reference.gears["O2"]
+    g = face_gear_geometry(pinion, face)
+    assert g.pitch_radius == pytest.approx(0.285, abs=1e-12)
+    assert np.degrees(g.pressure_angle(g.pitch_radius)) == pytest.approx(20.0, abs=1e-9)
+    assert g.thickness(g.pitch_radius, g.shaper_pitch_radius) == pytest.approx(np.pi * 3e-3 / 2, rel=1e-9)
+    alpha_1 = g.pressure_angle(g.undercut_radius)
+    assert g.shaper_base_radius * np.cos(alpha_1) == pytest.approx(g.tip_height, rel=1e-12)
+    assert g.thickness(g.pointing_radius, g.tip_height) == pytest.approx(0.0, abs=1e-9)
+    L = np.linspace(g.inner_radius, g.outer_radius, 20)
+    assert np.all(np.diff(g.pressure_angle(L)) > 0)
+    assert g.inner_radius == pytest.approx(g.undercut_radius)
+    assert g.inner_radius < g.pitch_radius < g.outer_radius < g.pointing_radius
+    assert g.outer_radius - g.inner_radius == pytest.approx(face.face_width)
+    assert (g.contact_inner, g.contact_outer) == pytest.approx((g.inner_radius, 0.285 + 0.023))
+    with pytest.raises(ValueError, match="does not fit between the undercut limit"):
+        face_gear_geometry(pinion, dataclasses.replace(face, face_width=0.06))
+
+
+def test_contact_solver_meets_the_complementarity_conditions():
+    """Random symmetric positive definite F, gaps w >= 0: p >= 0, d >= 0, p d = 0,
+    sum p = P (the LCP has one solution, so meeting its conditions is being it);
+    two equal springs c with a gap g: the second carries load only above P = g / c."""
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        n = 12
+        a = rng.normal(size=(n, n))
+        F = (a @ a.T + n * np.eye(n)) * 1e-9
+        w = np.abs(rng.normal(size=n)) * 1e-6
+        w[rng.integers(n)] = 0.0
+        p, Z = ltca.solve_contact(F, w, 1000.0)
+        d = F @ p + w - Z
+        assert p.min() >= 0 and d.min() > -1e-15
+        assert np.abs(p * d).max() < 1e-15 * 1000
+        assert p.sum() == pytest.approx(1000.0, rel=1e-12)
+    c, g = 1e-8, 5e-6
+    F = np.diag([c, c])
+    for load in (100.0, 1000.0):
+        p, Z = ltca.solve_contact(F, np.array([0.0, g]), load)
+        expected = [load, 0.0] if load * c < g else [(load + g / c) / 2, (load - g / c) / 2]
+        np.testing.assert_allclose(p, expected, rtol=1e-12, atol=1e-9)
+
+
+def test_beam_compliance_of_a_uniform_cantilever():
+    """A slice of constant half thickness y loaded perpendicular to its axis at
+    length l: Timoshenko, 4 l^3 / (E' W (2y)^3) + 1.2 l / (G W 2y)."""
+    e, nu, width, y, length = 206e9, 0.3, 1e-3, 2e-3, 5e-3
+    c = beam_compliance(length, 0.0, 0.0, lambda s: np.full_like(s, y), width, e, nu)
+    g = e / (2 * (1 + nu))
+    expected = 4 * length**3 / (plane_strain_modulus(e, nu) * width * (2 * y) ** 3) + 1.2 * length / (g * width * 2 * y)
+    assert c == pytest.approx(expected, rel=1e-12)
+
+
+def test_generated_tooth_is_involute_above_the_fillet_and_thicker_below(reference):
+    """The rack-generated tooth follows the involute above the base circle (the
+    fillet lies below it for a 24-tooth pinion) and is thicker than the radial
+    continuation of the involute at the root."""
+    gear = reference.gears["O4"]
+    r = involute.radii(gear)
+    above = np.linspace(r.base + 0.3e-3, r.tip, 20)
+    np.testing.assert_allclose(involute.generated_half_angle(gear, above), involute.half_thickness_angle(gear, above))
+    assert involute.generated_half_angle(gear, r.root) > involute.half_thickness_angle(gear, r.root)
+
+
+def test_cache_returns_the_stored_curve_and_separates_inputs(tmp_path, monkeypatch, reference):
+    monkeypatch.setenv("FGMBS_CACHE_DIR", str(tmp_path))
+    pinion, gear = reference.gears["O4"], reference.gears["O6"]
+    settings = ltca.LtcaSettings(positions=8, slices=6)
+    first = ltca_cache.pair_stiffness(pinion, gear, 3.0e4, settings)
+    assert len(list((tmp_path / "ltca").iterdir())) == 1
+    ltca_cache._memory.clear()  # as a new process would
+    monkeypatch.setattr(ltca, "pair_stiffness", lambda *a: pytest.fail("recomputed a cached curve"))
+    again = ltca_cache.pair_stiffness(pinion, gear, 3.0e4, settings)
+    np.testing.assert_array_equal(again.stiffness, first.stiffness)
+    wider = dataclasses.replace(pinion, face_width=0.12)
+    assert ltca_cache.cache_key(wider, gear, 3.0e4, settings) != ltca_cache.cache_key(pinion, gear, 3.0e4, settings)
+
+
+def test_ltca_follows_the_model_file(reference, reference_model_path):
+    """kind = "ltca" gives the computed curve with its fit; a wider face stiffens
+    the mesh in proportion (nearly: the slices' coupling); the knob turns the
+    paper's placeholder back on."""
+    m = reference.meshes["46"]
+    assert m.stiffness.ltca is not None and len(m.stiffness.values) == 64
+    wider = load_model(reference_model_path, {"gear.O4.face_width_mm": 165.0, "gear.O6.face_width_mm": 165.0})
+    ratio = wider.meshes["46"].stiffness.mean / m.stiffness.mean
+    assert ratio == pytest.approx(1.5, rel=0.02)
+    placeholder = load_model(reference_model_path, {"stiffness_model": "rectangular"})
+    assert placeholder.meshes["46"].stiffness.mean == pytest.approx(4.6e9)
+
+
+@pytest.mark.parametrize(
+    "old,new,words",
+    [
+        (
+            'stiffness = { kind = "ltca", min_N_per_mm = 7.46e5',
+            'stiffness = { kind = "ltca", tip_relief_um = 5.0, min_N_per_mm = 7.46e5',
+            ["[[mesh]] '12' table 'stiffness'", "tip_relief_length_mm > 0"],
+        ),
+        ("face_width_mm = 40.0", "face_width_mm = 60.0", ["[[mesh]] '12'", "undercut limit", "pointing limit"]),
+        ("teeth = 29\n", "teeth = 29\ninner_radius_mm = 100.0\n", ["'inner_radius_mm'", "only a face gear"]),
+        (
+            'stiffness = { kind = "ltca"',
+            'stiffness = { kind = "fem"',
+            ["'kind'", "one of ltca, table, constant, rectangular"],
+        ),
+    ],
+)
+def test_broken_ltca_keys_give_one_clear_sentence(tmp_path, reference_model_path, old, new, words):
+    path = broken(tmp_path, reference_model_path, old, new)
+    with pytest.raises(ModelError) as err:
+        load_model(path)
+    for word in words:
+        assert word in str(err.value)
+
+
+def test_cli_stiffness_prints_writes_json_and_plots(tmp_path, reference_model_path, capsys):
+    out_json, out_png = tmp_path / "k.json", tmp_path / "k.png"
+    assert main(["stiffness", str(reference_model_path), "--json", str(out_json), "--plot", str(out_png)]) == 0
+    printed = capsys.readouterr().out
+    data = json.loads(out_json.read_text())
+    assert set(data["pairs"]) == {"12", "13", "46", "47", "58", "59", "610", "710", "810", "910"}
+    for p in data["pairs"].values():
+        assert p["min_N_per_mm"] <= p["mean_N_per_mm"] <= p["max_N_per_mm"]
+        assert p["contact_ratio"] > 1
+        assert f"{p['mean_N_per_mm']:10.4g}" in printed
+    assert data["pairs"]["12"]["face_gear_mm"]["torque_radius"] == pytest.approx(285.0)
+    assert "undercut limit 270.30 mm" in printed and "engaged by the pinion 270.30–308.00 mm" in printed
+    assert out_png.stat().st_size > 10_000
