@@ -46,7 +46,9 @@ class Gear:
     @property
     def pitch_radius(self) -> float:
         """Transverse pitch radius m_n z / (2 cos beta) [m]; for a face gear the
-        radius of its pitch circle m z / 2, used for torque-force conversion."""
+        radius of its pitch circle m z / 2, used for torque-force conversion: the
+        radius where it rolls on its pinion, inside its face width between
+        Litvin's limits (fgmbs.physics.face_gear)."""
         return self.module * self.teeth / (2.0 * np.cos(self.helix_angle))
 
     @property
