@@ -79,7 +79,6 @@ class _InvoluteTooth:
     circle to the tip."""
 
     def __init__(self, gear: Gear, youngs_modulus: float, poisson_ratio: float):
-        self.gear = gear
         self.r = inv.radii(gear)
         radius = np.linspace(self.r.root, self.r.tip, 400)
         psi = inv.generated_half_angle(gear, radius)

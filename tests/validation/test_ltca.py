@@ -156,3 +156,22 @@ def test_reference_machine_against_the_paper_and_iso(reference_model_path):
         assert k.mean() == pytest.approx(iso_N_per_mm, rel=0.25)
         assert k.max() < ranges[name][0]  # below the paper's whole range
         assert kin.nominal_force[name] > 0
+
+
+@pytest.mark.parametrize("pair", ["12", "46", "610"])
+def test_reference_curves_are_converged_in_their_discretisation(reference_model_path, pair):
+    """The model file's 64 positions x 20 slices against 40 slices and 128
+    positions: mean within 0.1 % (measured <= 0.04 %), every sample within 1 %
+    (measured <= 0.5 %), fluctuation max - min within 5 % (measured <= 2 %)."""
+    t = load_model(reference_model_path)
+    m = t.meshes[pair]
+    driver, driven = t.gears[m.driver], t.gears[m.driven]
+    force = kinematics(t).nominal_force[pair]
+    base = m.stiffness.ltca.stiffness
+    assert m.stiffness.ltca.settings == LtcaSettings(positions=64, slices=20)
+    wider = pair_stiffness(driver, driven, force, LtcaSettings(positions=64, slices=40)).stiffness
+    finer = pair_stiffness(driver, driven, force, LtcaSettings(positions=128, slices=20)).stiffness[::2]
+    for other in (wider, finer):
+        assert other.mean() == pytest.approx(base.mean(), rel=1e-3)
+        np.testing.assert_allclose(other, base, rtol=0.01)
+        assert np.ptp(other) == pytest.approx(np.ptp(base), rel=0.05)
