@@ -118,6 +118,18 @@ def generated_half_angle(gear: Gear, radius) -> np.ndarray:
     circle's centre C sits at Rot(phi) (x_c + r phi, y_c) in the gear frame
     (tooth centreline along +y) and touches the gear on the line through the
     instantaneous pitch point I = Rot(phi) (0, r), at C - rho (I - C)/|I - C|."""
+    table_r, psi, _ = _generated_flank(gear)
+    return np.interp(np.asarray(radius, float), table_r, psi)
+
+
+def form_radius(gear: Gear) -> float:
+    """Radius [m] where the generated flank becomes the involute: below it the
+    rack's tip has cut a fillet (or undercut), which cannot take conjugate contact."""
+    return _generated_flank(gear)[2]
+
+
+def _generated_flank(gear: Gear) -> tuple[np.ndarray, np.ndarray, float]:
+    """(radii root to tip, half angles, form radius) of the generated tooth."""
     r = radii(gear)
     m = gear.module / np.cos(gear.helix_angle)  # transverse module: the transverse section is cut by a transverse rack
     alpha = transverse_pressure_angle(gear)
@@ -136,7 +148,14 @@ def generated_half_angle(gear: Gear, radius) -> np.ndarray:
     fillet_psi = np.arctan2(point[:, 0], point[:, 1])
     order = np.argsort(fillet_r)
     fillet_r, fillet_psi = fillet_r[order], fillet_psi[order]
-    radius = np.asarray(radius, float)
-    involute_psi = np.where(radius >= r.base, half_thickness_angle(gear, radius), np.inf)
-    fillet = np.where(radius <= fillet_r[-1], np.interp(radius, fillet_r, fillet_psi), np.inf)
-    return np.minimum(involute_psi, fillet)
+    table_r = np.linspace(r.root, r.tip, 800)
+    involute_psi = np.where(table_r >= r.base, half_thickness_angle(gear, table_r), np.inf)
+    fillet = np.where(table_r <= fillet_r[-1], np.interp(table_r, fillet_r, fillet_psi), np.inf)
+    psi = np.minimum(involute_psi, fillet)
+    on_involute = np.flatnonzero((involute_psi <= fillet) & np.isfinite(involute_psi))
+    # the junction lies between two table radii: take the lower one (never below the base circle)
+    form = float(max(r.base, table_r[max(on_involute[0] - 1, 0)])) if len(on_involute) else float(r.tip)
+    # where neither curve reaches (a sliver between the fillet's top and the base circle when the tooth is
+    # near its undercut limit) the flank is bridged linearly
+    known = np.isfinite(psi)
+    return table_r[known], psi[known], form

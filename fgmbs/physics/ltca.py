@@ -34,7 +34,7 @@ from fgmbs.physics import involute as inv
 from fgmbs.physics.face_gear import FaceGearGeometry, face_gear_geometry
 from fgmbs.physics.tooth_compliance import beam_compliance, foundation_compliance, hertz_compliance
 
-VERSION = 4  # bump when the results of this module change (invalidates cached curves)
+VERSION = 5  # bump when the results of this module change (invalidates cached curves)
 
 
 @dataclass(frozen=True)
@@ -225,6 +225,17 @@ def _material(gear: Gear) -> tuple[float, float]:
     return gear.youngs_modulus, gear.poisson_ratio
 
 
+def _check_form(gear: Gear, lowest_contact: float) -> None:
+    """Raise ValueError where the mating tip would touch below the involute (interference)."""
+    form = inv.form_radius(gear)
+    if lowest_contact < form - 1e-6:
+        raise ValueError(
+            f"the mating tip reaches '{gear.name}' at radius {lowest_contact * 1e3:.3f} mm, below its involute (form "
+            f"radius {form * 1e3:.3f} mm, {gear.teeth} teeth cut by the standard rack): interference; give the gear "
+            "more teeth"
+        )
+
+
 def _cylindrical_points(driver: Gear, driven: Gear, settings: LtcaSettings):
     path = inv.path_of_contact(driver, driven)
     r1, r2 = inv.radii(driver), inv.radii(driven)
@@ -239,6 +250,8 @@ def _cylindrical_points(driver: Gear, driven: Gear, settings: LtcaSettings):
         -int(np.ceil((shift[-1] + length) / path.base_pitch)) - 1, int(np.ceil(length / path.base_pitch)) + 2
     )
     u1_tip, u2_tip = np.sqrt(r1.tip**2 - r1.base**2), np.sqrt(r2.tip**2 - r2.base**2)
+    _check_form(driver, np.hypot(r1.base, path.start))
+    _check_form(driven, np.hypot(r2.base, t1t2 - path.end))
 
     half_spread = 0.5 * width * np.tan(path.base_helix_angle)
 
@@ -276,6 +289,7 @@ def _face_points(pinion: Gear, face: Gear, settings: LtcaSettings):
     alpha = geo.pressure_angle(L)
     u_start = np.maximum((geo.tip_height - r1.base * np.cos(alpha)) / np.sin(alpha), 0.0)
     u_end = np.sqrt(r1.tip**2 - r1.base**2)
+    _check_form(pinion, np.hypot(r1.base, u_start.min()))
     p_b = 2 * np.pi * r1.base / pinion.teeth
     shift = r1.base * (alpha - alpha[0])  # the contact line runs across the pinion flank as alpha_L grows
     teeth = np.arange(-int(np.ceil((u_end + shift[-1]) / p_b)) - 1, int(np.ceil(u_end / p_b)) + 2)

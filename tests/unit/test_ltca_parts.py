@@ -91,8 +91,21 @@ def test_generated_tooth_is_involute_above_the_fillet_and_thicker_below(referenc
     gear = reference.gears["O4"]
     r = involute.radii(gear)
     above = np.linspace(r.base + 0.3e-3, r.tip, 20)
-    np.testing.assert_allclose(involute.generated_half_angle(gear, above), involute.half_thickness_angle(gear, above))
+    np.testing.assert_allclose(
+        involute.generated_half_angle(gear, above), involute.half_thickness_angle(gear, above), rtol=1e-5
+    )
     assert involute.generated_half_angle(gear, r.root) > involute.half_thickness_angle(gear, r.root)
+
+
+def test_interference_is_a_clear_error(reference):
+    """A 12-tooth pinion cut by the standard rack is undercut: its involute starts
+    above the base circle, where a 40-tooth gear's tip still reaches (ISO: z_min 17)."""
+    small = dataclasses.replace(reference.gears["O1"], teeth=12)
+    big = dataclasses.replace(reference.gears["O1"], teeth=40)
+    assert involute.form_radius(small) > involute.radii(small).base
+    assert involute.form_radius(big) == pytest.approx(involute.radii(big).base, abs=1e-4)
+    with pytest.raises(ValueError, match="below its involute .* interference; give the gear more teeth"):
+        ltca.pair_stiffness(small, big, 1000.0)
 
 
 def test_cache_returns_the_stored_curve_and_separates_inputs(tmp_path, monkeypatch, reference):
