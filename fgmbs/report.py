@@ -33,6 +33,10 @@ def summary(results: Results, ls: LoadSharing, asm: Assembly) -> dict:
         "mean_torque_Nm": {n: p.mean_torque for n, p in ls.pairs.items()},
         "min_force_ratio": mins,
         "nominal_force_N": asm.kin.nominal_force,
+        "mesh_stiffness": {
+            n: {"source": m.stiffness.source, "mean_N_per_mm": m.stiffness.mean / 1e3}
+            for n, m in asm.transmission.meshes.items()
+        },
     }
 
 
@@ -82,6 +86,10 @@ def table(data: dict, paper: dict) -> str:
         f"frequency {data['highest_natural_frequency_Hz']:.0f} Hz), "
         f"{data['steps']} steps in {data['wall_s']:.1f} s wall ({data['steps_per_s']:.0f} steps/s)"
     )
+    by_source: dict[str, list[str]] = {}
+    for name, k in data["mesh_stiffness"].items():
+        by_source.setdefault(k["source"], []).append(name)
+    lines.append("mesh stiffness: " + "; ".join(f"{src} for {', '.join(names)}" for src, names in by_source.items()))
     return "\n".join(lines)
 
 

@@ -157,6 +157,7 @@ def test_cli_run_writes_summary_histories_and_plot(tmp_path, reference_model_pat
     for pair in ("12", "13", "610", "710", "810", "910"):
         assert set(data["dlsc"]["pairs"][pair]) >= {"mean", "peak"}
     assert data["dlsc"]["Omega_I"] == max(data["dlsc"]["pairs"][p]["mean"] for p in ("12", "13"))
+    assert data["mesh_stiffness"]["610"]["source"].startswith("LTCA")  # the model file's stiffness, stated
     # the paper's stage-II convention: each pinion's two branches average to exactly 1
     pairs = data["dlsc"]["pairs"]
     assert pairs["610"]["mean"] + pairs["710"]["mean"] == pytest.approx(2.0, abs=1e-12)
