@@ -79,9 +79,12 @@ class _InvoluteTooth:
     circle to the tip."""
 
     def __init__(self, gear: Gear, youngs_modulus: float, poisson_ratio: float):
+        self.gear = gear
         self.r = inv.radii(gear)
+        flank = inv.generated_flank(gear)
+        self.form_radius = flank.form_radius
         radius = np.linspace(self.r.root, self.r.tip, 400)
-        psi = inv.generated_half_angle(gear, radius)
+        psi = flank.half_angle_at(radius)
         x, y = radius * np.cos(psi), radius * np.sin(psi)
         self.s_table = x - x[0]
         self.y_table = y
@@ -118,14 +121,9 @@ def _face_tooth_compliance(geo: FaceGearGeometry, L, height, width, youngs_modul
     y_load = 0.5 * geo.thickness(L, height)
     beam = beam_compliance(s_load, y_load, alpha, half_thickness, width, youngs_modulus, poisson_ratio)
     root_thickness = geo.thickness(L, geo.root_height)
-    body = np.array(
-        [
-            foundation_compliance(sl, yl, al, sf, rl, rl * inv.BORE, width, youngs_modulus, poisson_ratio)
-            for sl, yl, al, sf, rl in zip(
-                s_load.ravel(), y_load.ravel(), alpha.ravel(), root_thickness.ravel(), L.ravel()
-            )
-        ]
-    ).reshape(L.shape)
+    body = foundation_compliance(
+        s_load, y_load, alpha, root_thickness, L, L * inv.BORE, width, youngs_modulus, poisson_ratio
+    )
     return beam + body
 
 
@@ -225,9 +223,9 @@ def _material(gear: Gear) -> tuple[float, float]:
     return gear.youngs_modulus, gear.poisson_ratio
 
 
-def _check_form(gear: Gear, lowest_contact: float) -> None:
+def _check_form(tooth: _InvoluteTooth, lowest_contact: float) -> None:
     """Raise ValueError where the mating tip would touch below the involute (interference)."""
-    form = inv.form_radius(gear)
+    gear, form = tooth.gear, tooth.form_radius
     if lowest_contact < form - 1e-6:
         raise ValueError(
             f"the mating tip reaches '{gear.name}' at radius {lowest_contact * 1e3:.3f} mm, below its involute (form "
@@ -250,8 +248,8 @@ def _cylindrical_points(driver: Gear, driven: Gear, settings: LtcaSettings):
         -int(np.ceil((shift[-1] + length) / path.base_pitch)) - 1, int(np.ceil(length / path.base_pitch)) + 2
     )
     u1_tip, u2_tip = np.sqrt(r1.tip**2 - r1.base**2), np.sqrt(r2.tip**2 - r2.base**2)
-    _check_form(driver, np.hypot(r1.base, path.start))
-    _check_form(driven, np.hypot(r2.base, t1t2 - path.end))
+    _check_form(t1, np.hypot(r1.base, path.start))
+    _check_form(t2, np.hypot(r2.base, t1t2 - path.end))
 
     half_spread = 0.5 * width * np.tan(path.base_helix_angle)
 
@@ -289,7 +287,7 @@ def _face_points(pinion: Gear, face: Gear, settings: LtcaSettings):
     alpha = geo.pressure_angle(L)
     u_start = np.maximum((geo.tip_height - r1.base * np.cos(alpha)) / np.sin(alpha), 0.0)
     u_end = np.sqrt(r1.tip**2 - r1.base**2)
-    _check_form(pinion, np.hypot(r1.base, u_start.min()))
+    _check_form(tooth, np.hypot(r1.base, u_start.min()))
     p_b = 2 * np.pi * r1.base / pinion.teeth
     shift = r1.base * (alpha - alpha[0])  # the contact line runs across the pinion flank as alpha_L grows
     teeth = np.arange(-int(np.ceil((u_end + shift[-1]) / p_b)) - 1, int(np.ceil(u_end / p_b)) + 2)

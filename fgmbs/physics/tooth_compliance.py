@@ -62,12 +62,14 @@ def beam_compliance(s_load, y_load, alpha_m, half_thickness, width, youngs_modul
 def foundation_compliance(
     s_load, y_load, alpha_m, root_thickness, root_radius, bore_radius, width, youngs_modulus, poisson_ratio
 ):
-    """Sainsot's gear-body compliance [m/N] at load points (arrays). Its fit is
-    valid for theta_f = S_f / (2 r_f) of gears up to about 200 teeth."""
-    theta_f = root_thickness / (2.0 * root_radius)
-    h_f = root_radius / bore_radius
-    lmpq = np.array([1 / theta_f**2, h_f**2, h_f / theta_f, 1 / theta_f, h_f, 1.0]) @ _SAINSOT
-    lstar, mstar, pstar, qstar = lmpq
+    """Sainsot's gear-body compliance [m/N] at load points (every argument may be
+    an array of the points' shape). Its fit is valid for theta_f = S_f / (2 r_f)
+    of gears up to about 200 teeth."""
+    theta_f = np.asarray(root_thickness / (2.0 * root_radius), float)
+    h_f = np.asarray(root_radius / bore_radius, float)
+    theta_f, h_f = np.broadcast_arrays(theta_f, h_f)
+    basis = np.stack([1 / theta_f**2, h_f**2, h_f / theta_f, 1 / theta_f, h_f, np.ones_like(h_f)], axis=-1)
+    lstar, mstar, pstar, qstar = np.moveaxis(basis @ _SAINSOT, -1, 0)
     tan_a = np.tan(alpha_m)
     ratio = (np.asarray(s_load) - np.asarray(y_load) * tan_a) / root_thickness
     e = plane_strain_modulus(youngs_modulus, poisson_ratio)

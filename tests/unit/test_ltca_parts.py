@@ -92,9 +92,9 @@ def test_generated_tooth_is_involute_above_the_fillet_and_thicker_below(referenc
     r = involute.radii(gear)
     above = np.linspace(r.base + 0.3e-3, r.tip, 20)
     np.testing.assert_allclose(
-        involute.generated_half_angle(gear, above), involute.half_thickness_angle(gear, above), rtol=1e-5
+        involute.generated_flank(gear).half_angle_at(above), involute.half_thickness_angle(gear, above), rtol=1e-5
     )
-    assert involute.generated_half_angle(gear, r.root) > involute.half_thickness_angle(gear, r.root)
+    assert involute.generated_flank(gear).half_angle_at(r.root) > involute.half_thickness_angle(gear, r.root)
 
 
 def test_interference_is_a_clear_error(reference):
@@ -102,8 +102,8 @@ def test_interference_is_a_clear_error(reference):
     above the base circle, where a 40-tooth gear's tip still reaches (ISO: z_min 17)."""
     small = dataclasses.replace(reference.gears["O1"], teeth=12)
     big = dataclasses.replace(reference.gears["O1"], teeth=40)
-    assert involute.form_radius(small) > involute.radii(small).base
-    assert involute.form_radius(big) == pytest.approx(involute.radii(big).base, abs=1e-4)
+    assert involute.generated_flank(small).form_radius > involute.radii(small).base
+    assert involute.generated_flank(big).form_radius == pytest.approx(involute.radii(big).base, abs=1e-4)
     with pytest.raises(ValueError, match="below its involute .* interference; give the gear more teeth"):
         ltca.pair_stiffness(small, big, 1000.0)
 
