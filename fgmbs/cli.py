@@ -127,7 +127,8 @@ def stiffness(args) -> int:
 
     started = time.perf_counter()
     model = load_model(args.model, _overrides(args.set))
-    data = stiffness_summary(model, transmission_stiffness(model))
+    pairs = transmission_stiffness(model)
+    data = stiffness_summary(model, pairs)
     data["wall_s"] = time.perf_counter() - started
     print(stiffness_table(data))
     if args.json:
@@ -138,7 +139,7 @@ def stiffness(args) -> int:
         from fgmbs.viz.study_figures import plot_stiffness
 
         Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
-        curves = {n: [v * 1e3 for v in p["stiffness_N_per_mm"]] for n, p in data["pairs"].items()}
+        curves = {n: p.stiffness for n, p in pairs.items()}
         plot_stiffness(curves, args.plot, model.paper_reference.get("stiffness_range_N_per_mm"), f"{model.name}: LTCA")
         print(f"wrote {args.plot}")
     return 0

@@ -19,14 +19,16 @@ def spur_gears(spur_pair_path, z1=20, z2=40):
     return dataclasses.replace(t.gears["pinion"], teeth=z1), dataclasses.replace(t.gears["gear"], teeth=z2)
 
 
-def iso_single_pair_stiffness(z1, z2):
+def iso_single_pair_stiffness(z1, z2, beta=0.0):
     """ISO 6336-1:2019 method B, c' = c'_th C_M C_R C_B cos(beta) [N/(mm um)] for a
-    spur pair without profile shift: q' from the standard's coefficient set
-    (C1 ... C9, x = 0), C_M = 0.8 (measured against theoretical solid discs),
-    C_R = 1 (solid gear body), C_B = 1 + 0.5 (1.2 - h_fP/m) = 0.975 for the
-    ISO 53 profile A rack (h_fP = 1.25 m, alpha = 20 deg)."""
-    q = 0.04723 + 0.15551 / z1 + 0.25791 / z2 + 0.00529 / z1**2 + 0.00182 / z2**2
-    return 1.0 / q * 0.8 * 1.0 * 0.975
+    pair without profile shift: q' from the standard's coefficient set
+    (C1 ... C9, x = 0) at the virtual tooth numbers z / cos^3(beta), C_M = 0.8
+    (measured against theoretical solid discs), C_R = 1 (solid gear body),
+    C_B = 1 + 0.5 (1.2 - h_fP/m) = 0.975 for the ISO 53 profile A rack
+    (h_fP = 1.25 m, alpha = 20 deg)."""
+    zn1, zn2 = z1 / np.cos(beta) ** 3, z2 / np.cos(beta) ** 3
+    q = 0.04723 + 0.15551 / zn1 + 0.25791 / zn2 + 0.00529 / zn1**2 + 0.00182 / zn2**2
+    return 1.0 / q * 0.8 * 1.0 * 0.975 * np.cos(beta)
 
 
 @pytest.mark.parametrize("z1, z2", [(20, 40), (30, 60), (25, 75)])
@@ -146,10 +148,7 @@ def test_reference_machine_against_the_paper_and_iso(reference_model_path):
     for name in ("46", "610"):
         m = t.meshes[name]
         pinion, gear = t.gears[m.driver], t.gears[m.driven]
-        beta = pinion.helix_angle
-        zn1, zn2 = pinion.teeth / np.cos(beta) ** 3, gear.teeth / np.cos(beta) ** 3
-        q = 0.04723 + 0.15551 / zn1 + 0.25791 / zn2 + 0.00529 / zn1**2 + 0.00182 / zn2**2
-        c_single = 1.0 / q * 0.8 * 0.975 * np.cos(beta)
+        c_single = iso_single_pair_stiffness(pinion.teeth, gear.teeth, pinion.helix_angle)
         c_gamma = c_single * (0.75 * results[name].profile_contact_ratio + 0.25)
         iso_N_per_mm = c_gamma * pinion.face_width * 1e6  # [N/(mm um)] x [mm] -> [N/mm]
         k = results[name].stiffness / 1e3
