@@ -22,16 +22,15 @@ import numpy as np
 from exudyn.advancedUtilities import ConvertFunctionToSymbolic
 from exudyn.itemInterface import (
     LoadCoordinate,
-    MarkerBodyPosition,
     MarkerNodeCoordinate,
     Node1D,
+    NodePoint2D,
     NodePointGround,
     NodeRigidBody2D,
-    ObjectConnectorCartesianSpringDamper,
     ObjectConnectorCoordinateSpringDamper,
     ObjectGenericODE2,
-    ObjectGround,
     ObjectMass1D,
+    ObjectMassPoint2D,
     ObjectRigidBody2D,
     SensorNode,
 )
@@ -89,7 +88,7 @@ def _mesh_law(asm: Assembly, name: str, q, q_t):
     i, j = asm.start[kin.driver], asm.start[kin.driven]
     coefficients = [float(c) for c in asm.mesh_matrix[asm.mesh_names.index(name)][[i, i + 1, i + 2, j, j + 1, j + 2]]]
     err = asm.mesh_error[name]
-    values, frequency, phase = mesh.stiffness.values, kin.mesh_frequency, mesh.stiffness_phase
+    values, frequency, phase = mesh.stiffness.values, kin.mesh_frequency, asm.mesh_phase[name]
 
     def law(mbs, t, itemNumber, q_unsized, q_t_unsized):
         x = sum(c * q[k] for k, c in enumerate(coefficients)) + err.value(t, SymbolicOps)
@@ -108,12 +107,32 @@ def _bearing_law(k: float, c: float, clearance: float):
     return law
 
 
-def _spline_law(params: tuple):
-    def law(mbs, t, itemIndex, u, v, k, d, offset):
-        fx, fy = force_laws.spline_force(u[0], u[1], v[0], v[1], params, SymbolicOps)
-        return [-fx, -fy, esym.Real(0.0)]  # the connector applies -returned force to the pinion (marker 1)
+def _spline_law(law: force_laws.SplineLaw, q, q_t):
+    """Symbolic force of a floating spline on (pinion a, b, phi, slip node a, b).
+    The slip p of the elasto-plastic law is a first-order state; it is carried
+    as the velocity of a unit point mass, whose acceleration is p' (Exudyn's
+    ODE1 user functions see only their own coordinates, and the slip rate needs
+    the pinion's velocity)."""
 
-    return law
+    def force(mbs, t, itemNumber, q_unsized, q_t_unsized):
+        fx, fy, dpx, dpy = force_laws.spline_support(q[0], q[1], q_t[0], q_t[1], q_t[3], q_t[4], law, SymbolicOps)
+        return esym.Vector([fx, fy, esym.Real(0.0), dpx * SLIP_MASS, dpy * SLIP_MASS])
+
+    return force
+
+
+SLIP_MASS = 1.0  # [kg] of the point whose velocity carries a spline's slip: its "force" is SLIP_MASS p'
+
+
+def add_spline_support(mbs, pinion_node: int, law: force_laws.SplineLaw, slip0, keep: list) -> int:
+    """Support the lateral coordinates of a rigid-body node by the floating
+    spline law, starting from the slip slip0 [m]; returns the slip node, whose
+    velocity is the slip."""
+    slip_node = mbs.AddNode(NodePoint2D(referenceCoordinates=[0.0, 0.0], initialVelocities=[float(p) for p in slip0]))
+    mbs.AddObject(ObjectMassPoint2D(nodeNumber=slip_node, mass=SLIP_MASS))
+    element = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[pinion_node, slip_node]))
+    keep.append(_sized_force_function(mbs, element, lambda q, q_t: _spline_law(law, q, q_t), 5))
+    return slip_node
 
 
 @dataclass
@@ -125,23 +144,23 @@ class ExudynModel:
     assembly: Assembly
     coordinate_sensors: dict[str, int]  # body -> sensor of its node coordinates
     velocity_sensors: dict[str, int]  # body -> sensor of its node velocities
+    slip_sensors: dict[str, int]  # floating pinion -> sensor of its spline slip (slip node velocities)
     node: dict[str, int]
     user_functions: list = field(default_factory=list)  # kept alive for Exudyn
 
 
-def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray) -> ExudynModel:
+def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray, slip0: np.ndarray) -> ExudynModel:
     """Create the Exudyn system of a transmission with initial coordinates q0
-    and velocities v0 (both in Assembly order)."""
+    and velocities v0 (both in Assembly order) and the initial slip of its
+    splines (Assembly.initial_slip)."""
     t = asm.transmission
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     keep = []
-    ground = mbs.AddObject(ObjectGround())
     ground_node = mbs.AddNode(NodePointGround())
     ground_coordinate = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
-    ground_point = mbs.AddMarker(MarkerBodyPosition(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
 
-    node, body, rotation_marker = {}, {}, {}
+    node, rotation_marker = {}, {}
     for g in t.gears.values():
         i = asm.start[g.name]
         node[g.name] = mbs.AddNode(
@@ -151,7 +170,7 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray) -> ExudynModel:
                 initialVelocities=list(v0[i : i + 3]),
             )
         )
-        body[g.name] = mbs.AddObject(ObjectRigidBody2D(nodeNumber=node[g.name], mass=g.mass, inertia=g.inertia))
+        mbs.AddObject(ObjectRigidBody2D(nodeNumber=node[g.name], mass=g.mass, inertia=g.inertia))
         rotation_marker[g.name] = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node[g.name], coordinate=2))
     for r in t.rotors.values():
         i = asm.start[r.name]
@@ -184,14 +203,10 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray) -> ExudynModel:
                     keep,
                 )
 
-    for s in t.splines:
-        marker = mbs.AddMarker(MarkerBodyPosition(bodyNumber=body[s.gear], localPosition=[0.0, 0.0, 0.0]))
-        connector = mbs.AddObject(
-            ObjectConnectorCartesianSpringDamper(
-                name=f"spline {s.gear}", markerNumbers=[ground_point, marker], stiffness=[0.0] * 3, damping=[0.0] * 3
-            )
-        )
-        _attach(mbs, connector, _spline_law(asm.spline_params[s.gear]), "ObjectConnectorCartesianSpringDamper", keep)
+    slip_node = {
+        gear: add_spline_support(mbs, node[gear], law, slip0[2 * k : 2 * k + 2], keep)
+        for k, (gear, law) in enumerate(asm.spline_params.items())
+    }
 
     for s in t.shafts:
         mbs.AddObject(
@@ -215,8 +230,16 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray) -> ExudynModel:
             for name, n in node.items()
         }
     coordinates, velocities = sensors[exu.OutputVariableType.Coordinates], sensors[exu.OutputVariableType.Coordinates_t]
+    slips = {
+        gear: mbs.AddSensor(
+            SensorNode(
+                nodeNumber=n, storeInternal=True, writeToFile=False, outputVariableType=exu.OutputVariableType.Velocity
+            )
+        )
+        for gear, n in slip_node.items()
+    }
     mbs.Assemble()
-    return ExudynModel(sc, mbs, asm, coordinates, velocities, node, keep)
+    return ExudynModel(sc, mbs, asm, coordinates, velocities, slips, node, keep)
 
 
 def _sized_force_function(mbs, item, make_law, size: int):

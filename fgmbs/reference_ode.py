@@ -28,17 +28,19 @@ def simulate_reference(
     inv_mass = 1.0 / asm.mass
 
     def rhs(time, y):
-        q, v = y[:n], y[n:]
-        return np.concatenate([v, asm.generalised_force(time, q, v) * inv_mass])
+        q, v, slip = y[:n], y[n : 2 * n], y[2 * n :]
+        force, slip_rate = asm.generalised_force(time, q, v, slip)
+        return np.concatenate([v, force * inv_mass, slip_rate])
 
     samples = np.arange(0, run.steps + 1, asm.transmission.solver.record_every) * run.step
-    y0 = np.concatenate([asm.static_state(), np.zeros(n)])
+    q0 = asm.static_state()
+    y0 = np.concatenate([q0, np.zeros(n), asm.initial_slip(q0)])
     started = clock.perf_counter()
     sol = solve_ivp(rhs, (0.0, samples[-1]), y0, method=method, t_eval=samples, rtol=rtol, atol=atol)
     wall = clock.perf_counter() - started
     if not sol.success:
         raise RuntimeError(f"solve_ivp failed: {sol.message}")
-    q, v = sol.y[:n].T, sol.y[n:].T
+    q, v, slip = sol.y[:n].T, sol.y[n : 2 * n].T, sol.y[2 * n :].T
     info = {
         "model": t.name,
         "source": t.source,
@@ -52,4 +54,4 @@ def simulate_reference(
         "dof_names": asm.dof_names,
         "rhs_evaluations": int(sol.nfev),
     }
-    return Results(sol.t, {"q": q, "v": v, **element_series(asm, sol.t, q, v)}, info)
+    return Results(sol.t, {"q": q, "v": v, "slip": slip, **element_series(asm, sol.t, q, v, slip)}, info)

@@ -37,6 +37,11 @@ def summary(results: Results, ls: LoadSharing, asm: Assembly) -> dict:
             n: {"source": m.stiffness.source, "mean_N_per_mm": m.stiffness.mean / 1e3}
             for n, m in asm.transmission.meshes.items()
         },
+        # phase of every mesh's stiffness curve and the misfit of every mesh that closes a loop of gears
+        # (fgmbs.physics.mesh_phasing)
+        "mesh_phase_cycles": dict(asm.mesh_phase),
+        "mesh_phase_derived": dict(asm.phasing.derived),
+        "mesh_loop_residual_cycles": dict(asm.phasing.loop_residual),
     }
 
 
@@ -90,6 +95,16 @@ def table(data: dict, paper: dict) -> str:
     for name, k in data["mesh_stiffness"].items():
         by_source.setdefault(k["source"], []).append(name)
     lines.append("mesh stiffness: " + "; ".join(f"{src} for {', '.join(names)}" for src, names in by_source.items()))
+    if "mesh_phase_cycles" in data:
+        given = [n for n, derived in data.get("mesh_phase_derived", {}).items() if not derived]
+        residuals = data.get("mesh_loop_residual_cycles", {})
+        lines.append(
+            "mesh phases [cycles]: "
+            + ", ".join(f"{n} {p:.3f}" for n, p in data["mesh_phase_cycles"].items())
+            + (f" (model file: {', '.join(given)}; the others from the layout)" if given else " (from the layout)")
+            + "; loop residuals: "
+            + (", ".join(f"{n} {r:+.3f}" for n, r in residuals.items()) if residuals else "none")
+        )
     return "\n".join(lines)
 
 

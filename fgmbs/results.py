@@ -16,7 +16,9 @@ class Results:
     `q`, `v` (samples x coordinates, names in info["dof_names"]),
     `mesh_force.NAME` [N], `mesh_deflection.NAME` [m], `bearing_force.GEAR`
     (samples x 2) [N], `spline_force.GEAR` (samples x 2) [N],
-    `spline_radius.GEAR` [m], `shaft_torque.NAME` [N m], `dlsc.NAME` [-]."""
+    `spline_radius.GEAR` [m], `spline_slip.GEAR` (samples x 2, the point the
+    spline shaft bends about) [m], `slip` (all of them, the first-order
+    state), `shaft_torque.NAME` [N m], `dlsc.NAME` [-]."""
 
     time: np.ndarray
     series: dict[str, np.ndarray]

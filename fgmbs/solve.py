@@ -64,7 +64,7 @@ def simulate(
     asm = assemble(t)
     run = plan(asm, duration, step)
     q0, v0 = initial if initial is not None else (asm.static_state(), np.zeros(asm.n))
-    model = build(asm, q0, v0)
+    model = build(asm, q0, v0, asm.initial_slip(q0))
     mbs = model.mbs
     lateral = np.array([j for g in t.gears for j in (asm.start[g], asm.start[g] + 1)])
     record = t.solver.record_every
@@ -116,7 +116,7 @@ def simulate(
     wall = clock.perf_counter() - started
     if bar is not None:
         bar.close()
-    time, q, v = _collect(model, asm)
+    time, q, v, slip = _collect(model, asm)
     bad = ~np.all(np.isfinite(q), axis=1) | (np.abs(q[:, lateral]).max(axis=1, initial=0.0) > RUNAWAY_DISPLACEMENT)
     if bad.any() and not failure:  # blew up between two checks
         failure.update(time=float(time[np.argmax(bad)]), what="a coordinate became NaN or ran away")
@@ -127,7 +127,7 @@ def simulate(
             f"non-physical; the linearised model is stable below about {run.stable_step / modal.STEP_SAFETY:.3g} s: "
             f"try --step {run.stable_step / 2:.3g}. No results were written."
         )
-    series = {"q": q, "v": v, **element_series(asm, time, q, v)}
+    series = {"q": q, "v": v, "slip": slip, **element_series(asm, time, q, v, slip)}
     info = {
         "model": t.name,
         "source": t.source,
@@ -149,8 +149,9 @@ def simulate(
     return Results(time, series, info)
 
 
-def _collect(model, asm: Assembly) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sensor data -> time [s], coordinates and velocities in Assembly order."""
+def _collect(model, asm: Assembly) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Sensor data -> time [s], coordinates and velocities in Assembly order,
+    and the slip of every spline [m]."""
     mbs = model.mbs
     time = None
     q = v = None
@@ -165,7 +166,10 @@ def _collect(model, asm: Assembly) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         width = data.shape[1] - 1
         q[:, i : i + width] = data[:, 1:]
         v[:, i : i + width] = vel[:, 1:]
-    return time, q, v
+    slip = np.zeros((len(time), asm.slip_size))
+    for k, gear in enumerate(asm.spline_params):
+        slip[:, 2 * k : 2 * k + 2] = mbs.GetSensorStoredData(model.slip_sensors[gear])[:, 1:3]
+    return time, q, v, slip
 
 
 def _progress_bar(duration: float, name: str):

@@ -41,10 +41,11 @@ def main() -> None:
     solve_wall = statistics.median(integrations)
     asm = assemble(t)
     started = time.perf_counter()
-    build(asm, asm.static_state(), 0 * asm.static_state())
+    q0 = asm.static_state()
+    build(asm, q0, 0 * q0, asm.initial_slip(q0))
     build_wall = time.perf_counter() - started
     started = time.perf_counter()
-    element_series(asm, r.time, r["q"], r["v"])
+    element_series(asm, r.time, r["q"], r["v"], r["slip"])
     post_wall = time.perf_counter() - started
     exudyn_per_sim_s = statistics.median(walls) / args.duration
 

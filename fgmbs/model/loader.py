@@ -116,6 +116,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
             expect='two different world axes, e.g. ["x", "y"]',
         ),
         "eccentricity_um": Key("float", units.UM, 0.0, nonneg, "an error amplitude >= 0"),
+        # angle of the eccentricity at t = 0 from e1 of the gear's frame (its first lateral axis, or the second where
+        # the first is its axis), counted in its sense of rotation (fgmbs.physics.errors)
         "eccentricity_phase_deg": Key("float", units.DEG, 0.0),
         "installation_um": Key("float", units.UM, 0.0, nonneg, "an error amplitude >= 0"),
         "installation_phase_deg": Key("float", units.DEG, 0.0),
@@ -134,7 +136,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "backlash_um": Key("float", units.UM, check=nonneg, expect="a half backlash >= 0"),
         "damping_N_s_per_m": Key("float", 1.0, check=nonneg, expect="a damping >= 0"),
         "stiffness": Key("table"),
-        "stiffness_phase_cycles": Key("float", 1.0, 0.0),
+        "stiffness_phase_cycles": Key("float", 1.0, OPTIONAL),  # absent: derived from the layout (mesh_phasing)
     },
     "stiffness": {
         "kind": Key(
@@ -167,11 +169,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "clearance_um": Key("float", units.UM, check=nonneg, expect="a floating range S2 >= 0"),
         "friction_coefficient": Key("float", 1.0, check=nonneg, expect="a friction coefficient >= 0"),
         "spline_radius_mm": Key("float", units.MM, check=positive, expect="a positive radius"),
-        "friction_velocity_mm_per_s": Key(
-            "float", units.MM, check=positive, expect="a positive regularisation velocity"
-        ),
         "friction_damping_N_s_per_m": Key("float", 1.0, check=nonneg, expect="a damping >= 0"),
-        "transition_um": Key("float", units.UM, check=positive, expect="a positive transition width"),
+        "transition_um": Key("float", units.UM, check=positive, expect="a positive width of the stop's ramp"),
     },
     "shaft": {
         "name": Key("str"),

@@ -90,7 +90,9 @@ class Mesh:
     backlash: float  # half backlash b along the tooth normal [m]
     stiffness: StiffnessCurve
     damping: float  # [N s/m]
-    stiffness_phase: float = 0.0  # shift of the stiffness curve [mesh cycles]
+    # phase of the stiffness curve [mesh cycles]: the curve is read at mesh_frequency t + phase; None: derived from
+    # the layout (fgmbs.physics.mesh_phasing, resolved in Assembly.mesh_phase)
+    stiffness_phase: float | None = None
 
 
 @dataclass(frozen=True)
@@ -105,8 +107,9 @@ class Bearing:
 
 @dataclass(frozen=True)
 class Spline:
-    """Floating spline support of a pinion: elastic up to stick_limit, sliding
-    with friction up to clearance, elastic again beyond."""
+    """Floating spline support of a pinion: the shaft bends elastically about
+    the point where the spline sticks, the spline slides at the friction
+    limit, and the shaft bends again beyond the floating range."""
 
     gear: str
     stiffness: float  # shaft bending stiffness k_w [N/m]
@@ -114,9 +117,8 @@ class Spline:
     clearance: float  # S2 [m]
     friction_coefficient: float  # tau_0
     spline_radius: float  # pitch radius of the spline teeth, turns shaft torque into F_N [m]
-    friction_velocity: float  # regularisation velocity of sgn(v) [m/s]
     friction_damping: float  # c_m [N s/m]
-    transition: float  # width of the smoothed region switches [m]
+    transition: float  # width of the C1 ramp where the stop of the floating range engages [m]
 
 
 @dataclass(frozen=True)

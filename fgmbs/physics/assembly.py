@@ -17,32 +17,27 @@ from fgmbs.model.transmission import Spline, Transmission
 from fgmbs.physics import force_laws
 from fgmbs.physics.errors import ErrorExcitation, mesh_error
 from fgmbs.physics.kinematics import Kinematics, kinematics
+from fgmbs.physics.mesh_phasing import mesh_phasing
 from fgmbs.physics.stiffness_curve import periodic_interp
 
 
 def spline_parameters(spline: Spline, kin: Kinematics) -> force_laws.SplineLaw:
-    """The spline law of a floating pinion.
+    """The spline law of a floating pinion (force_laws.spline_support).
 
     F_N = nominal pinion torque / spline pitch radius is the normal force on
-    the spline teeth; S1 = tau_0 F_N / k_w is where the bending force reaches
-    the friction limit, so the teeth start to slide exactly where sticking can
-    no longer hold (decision, spec section 3). The switch at S1 is at most S1
-    wide, so that the elastic zone never holds more than about the friction
-    limit (without friction the pinion floats freely); the switch at S2 is
-    `transition` wide."""
+    the spline teeth and tau_0 F_N the friction limit; the shaft bends
+    elastically about the stick point up to S1 = tau_0 F_N / k_w, where the
+    bending force reaches that limit (decision, spec section 3)."""
     normal_force = kin.nominal_torque[spline.gear] / spline.spline_radius
     friction = spline.friction_coefficient * normal_force
-    s1 = min(friction / spline.stiffness, spline.clearance)
     return force_laws.SplineLaw(
         spline.stiffness,
         spline.damping[0],
         spline.damping[1],
-        s1,
+        friction / spline.stiffness,
         spline.clearance,
         friction,
-        spline.friction_velocity,
         spline.friction_damping,
-        min(spline.transition, max(s1, 1e-9)),
         spline.transition,
     )
 
@@ -58,7 +53,7 @@ class Assembly:
     mass: np.ndarray  # diagonal of M [kg or kg m^2]
     mesh_vector: dict[str, np.ndarray]  # transverse mesh deflection = vector . q
     mesh_error: dict[str, ErrorExcitation]
-    spline_params: dict[str, force_laws.SplineLaw]
+    spline_params: dict[str, force_laws.SplineLaw]  # floating pinion -> its law; slip state in this order
     load: np.ndarray  # constant generalised load: input and balancing output torque [N m]
 
     def __post_init__(self):
@@ -73,9 +68,12 @@ class Assembly:
         self._mesh_law = tuple(
             np.array([getattr(t.meshes[n], key) for n in self.mesh_names]) for key in ("damping", "backlash")
         )
+        # the layout's clocking of the gears; a mesh's stiffness_phase from the model file wins over the derived one
+        self.phasing = mesh_phasing(t, kin)
+        self.mesh_phase = self.phasing.curve_phase  # mesh -> phase of its stiffness curve [cycles]
         self._mesh_cycle = (
             np.array([kin.meshes[n].mesh_frequency for n in self.mesh_names]),
-            np.array([t.meshes[n].stiffness_phase for n in self.mesh_names]),
+            np.array([self.mesh_phase[n] for n in self.mesh_names]),
         )
         self.bearing_index = np.array([self.start[b.gear] + j for b in t.bearings for j in range(2)], dtype=int)
         self._bearing_law = tuple(
@@ -87,6 +85,23 @@ class Assembly:
     @property
     def n(self) -> int:
         return len(self.dof_names)
+
+    @property
+    def slip_size(self) -> int:
+        """Length of the first-order state: the slip (x, y) of every floating spline [m]."""
+        return 2 * len(self.spline_params)
+
+    def initial_slip(self, q: np.ndarray) -> np.ndarray:
+        """Slip of every spline at the start: the pinion sticks where it starts,
+        its shaft bent by at most the elastic range S1 (return mapping of the
+        elasto-plastic law) [m]."""
+        p = np.zeros(self.slip_size)
+        for k, (gear, law) in enumerate(self.spline_params.items()):
+            u = q[self.start[gear] : self.start[gear] + 2]
+            r = np.hypot(*u)
+            if r > law.stick_limit:
+                p[2 * k : 2 * k + 2] = u * (1.0 - law.stick_limit / r)
+        return p
 
     def rotation(self, body: str) -> int:
         """Index of a body's rotation coordinate."""
@@ -123,10 +138,13 @@ class Assembly:
         i = self.bearing_index
         return force_laws.bearing_force(q[..., i], v[..., i], *self._bearing_law)
 
-    def spline_forces(self, gear: str, q, v):
-        """Support force on a floating pinion (Fa, Fb) [N]."""
-        i = self.start[gear]
-        return force_laws.spline_force(q[..., i], q[..., i + 1], v[..., i], v[..., i + 1], self.spline_params[gear])
+    def spline_forces(self, gear: str, q, v, slip):
+        """Support force on a floating pinion (Fa, Fb) [N] and the rate of its
+        slip [m/s], from the state and the slip of every spline (last axis)."""
+        i, k = self.start[gear], 2 * list(self.spline_params).index(gear)
+        return force_laws.spline_support(
+            q[..., i], q[..., i + 1], v[..., i], v[..., i + 1], slip[..., k], slip[..., k + 1], self.spline_params[gear]
+        )
 
     def shaft_torque(self, index: int, q, v):
         """Torque shaft `index` carries from end a to end b [N m]."""
@@ -134,23 +152,24 @@ class Assembly:
         ia, ib = self.rotation(s.a), self.rotation(s.b)
         return s.stiffness * (q[..., ia] - q[..., ib]) + s.damping * (v[..., ia] - v[..., ib])
 
-    def generalised_force(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """Sum of all element forces and loads on the coordinates (1-D state)."""
+    def generalised_force(self, t: float, q: np.ndarray, v: np.ndarray, slip: np.ndarray):
+        """Sum of all element forces and loads on the coordinates, and the slip
+        rate of every spline (1-D state)."""
         f = self.load - self.mesh_forces(t, q, v) @ self.mesh_matrix
         f[self.bearing_index] -= self.bearing_forces(q, v)
-        for s in self.transmission.splines:
-            j = self.start[s.gear]
-            f[j : j + 2] += self.spline_forces(s.gear, q, v)
-        return f - self._shaft_stiffness @ q - self._shaft_damping @ v
+        slip_rate = np.zeros(self.slip_size)
+        for k, gear in enumerate(self.spline_params):
+            j = self.start[gear]
+            fa, fb, slip_rate[2 * k], slip_rate[2 * k + 1] = self.spline_forces(gear, q, v, slip)
+            f[j : j + 2] += (fa, fb)
+        return f - self._shaft_stiffness @ q - self._shaft_damping @ v, slip_rate
 
     # ---------------------------------------------------------- linear system
 
-    def linear_matrices(self, with_friction_slope: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def linear_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """M, C, K of the system linearised about full contact with mean mesh
-        stiffness, zero clearances and elastic splines. With
-        `with_friction_slope` the spline damping includes the slope of the
-        regularised friction law, F_friction / v_eps, which bounds the explicit
-        step while a pinion slides."""
+        stiffness, zero clearances and sticking splines (bending k_w about the
+        stick point)."""
         n, t = self.n, self.transmission
         k_mat, c_mat = np.zeros((n, n)), np.zeros((n, n))
         for name, vec in self.mesh_vector.items():
@@ -163,12 +182,10 @@ class Assembly:
                 k_mat[i, i] += b.stiffness[j]
                 c_mat[i, i] += b.damping[j]
         for s in t.splines:
-            law = self.spline_params[s.gear]
-            slope = law.friction / law.friction_velocity + law.friction_damping if with_friction_slope else 0.0
             for j in range(2):
                 i = self.start[s.gear] + j
                 k_mat[i, i] += s.stiffness
-                c_mat[i, i] += s.damping[j] + slope
+                c_mat[i, i] += s.damping[j]
         c_shaft, k_shaft = self._shaft_matrices()
         return np.diag(self.mass), c_mat + c_shaft, k_mat + k_shaft
 
@@ -186,15 +203,16 @@ class Assembly:
 
     def static_state(self) -> np.ndarray:
         """Deflection under the nominal load with every mesh on its drive flank
-        and every bearing against the side it is pushed to [m, rad]; the free
-        rigid-body rotation is fixed by the minimum-norm solution."""
+        and every bearing against the side it is pushed to [m, rad], with the
+        mesh errors as they are at t = 0 (the dynamic run starts from them);
+        the free rigid-body rotation is fixed by the minimum-norm solution."""
         t = self.transmission
         _, _, k_mat = self.linear_matrices()
         offset = np.zeros(self.n)
         for name, vec in self.mesh_vector.items():
             c = vec * self.kin.meshes[name].cos_beta
             mesh = t.meshes[name]
-            offset -= mesh.stiffness.mean * (self.mesh_error[name].constant - mesh.backlash) * c
+            offset -= mesh.stiffness.mean * (float(self.mesh_error[name].value(0.0)) - mesh.backlash) * c
         q = np.linalg.lstsq(k_mat, self.load + offset, rcond=None)[0]
         for _ in range(3):  # bearings take up their clearance on the side they are loaded
             shift = offset.copy()

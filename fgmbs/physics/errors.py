@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fgmbs.physics.force_laws import NumpyOps
+from fgmbs.physics.kinematics import gear_frame
 
 
 @dataclass(frozen=True)
@@ -32,21 +33,35 @@ def mesh_error(transmission, kinematics, mesh_name: str) -> ErrorExcitation:
     """Error excitation of one mesh: the gear centres' error vectors projected
     on the line of action, e = cos(beta) n . (eps_driver - eps_driven).
 
-    The eccentricity vector of gear i (length E_i, phase eta_i) turns with the
-    gear, eps_i = E_i (cos th, sin th) with th = s_i w_i t + eta_i in its lateral
-    coordinates (s_i its sense of rotation there); the installation error
-    (A_i, delta_i) is fixed. With alpha the direction of the line of action in
-    the lateral coordinates, n . eps_i = E_i cos(s_i w_i t + eta_i - alpha):
-    the paper's sin(-w_i t + eta_i + alpha_ij) form with its phases shifted.
-    The paper's sign flip for the second branch of each split is a phase of pi,
-    so phases, not signs, carry it here (see the model file)."""
+    The eccentricity vector of gear i (length E_i, phase eta_i) lies in the
+    plane perpendicular to the gear's axis and turns with the gear:
+    eps_i(t) = E_i (cos th e1 + sin th e2), th = w_i t + eta_i, with (e1, e2)
+    the gear's frame (`kinematics.gear_frame`: e1 its first lateral axis
+    projected on that plane, or the second where the first is the axis, as for
+    a face gear; e1 x e2 = its spin). So eta_i is the angle of the
+    eccentricity at t = 0, from e1, counted in the gear's sense of rotation.
+    With (n.e1, n.e2) = rho (cos psi, sin psi), n . eps_i = E_i rho cos(w_i t +
+    eta_i - psi): a line at the gear's rotation frequency for every gear,
+    including a face gear, whose line of action has an axial component
+    (rho = cos alpha_n) that its eccentricity cannot project on. For a gear
+    turning counter-clockwise in lateral coordinates perpendicular to its axis,
+    psi is the angle alpha of the line of action in those coordinates: the
+    paper's sin(-w_i t + eta_i + alpha_ij) form with its phases shifted.
+
+    The installation error (A_i, delta_i) is a fixed vector in the gear's
+    lateral coordinates (delta_i from the first towards the second), giving
+    the constant A_i cos(delta_i - alpha). The paper's sign flip for the second
+    branch of each split is a phase of pi, so phases, not signs, carry it here
+    (see the model file)."""
     k = kinematics.meshes[mesh_name]
     alpha = k.direction_angle
     constant, amplitude, omega, phase = 0.0, [], [], []
     for gear_name, sign in ((k.driver, 1.0), (k.driven, -1.0)):
         g = transmission.gears[gear_name]
         constant += sign * g.installation * np.cos(g.installation_phase - alpha)
-        amplitude.append(sign * g.eccentricity * k.cos_beta)
-        omega.append(kinematics.rotation_sense(g) * kinematics.speed[gear_name])
-        phase.append(g.eccentricity_phase - alpha)
+        e1, e2 = gear_frame(g, kinematics.spin[gear_name])
+        rho, psi = np.hypot(k.normal @ e1, k.normal @ e2), np.arctan2(k.normal @ e2, k.normal @ e1)
+        amplitude.append(float(sign * g.eccentricity * rho * k.cos_beta))
+        omega.append(float(kinematics.speed[gear_name]))
+        phase.append(float(g.eccentricity_phase - psi))
     return ErrorExcitation(constant * k.cos_beta, tuple(amplitude), tuple(omega), tuple(phase))

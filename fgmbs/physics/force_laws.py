@@ -63,37 +63,63 @@ def smooth_step(s, ops=NumpyOps):
     return u * u * (3.0 - 2.0 * u)
 
 
-class SplineLaw(NamedTuple):
-    """Parameters of the floating-spline support law."""
+def smooth_ramp(x, width, ops=NumpyOps):
+    """C1 ramp: 0 (x <= 0), x^2 / (2 width) (0 < x < width), x - width/2 beyond [m]."""
+    u = ops.minimum(ops.maximum(x / width, 0.0), 1.0)
+    return 0.5 * width * u * u + ops.maximum(x - width, 0.0)
 
-    stiffness: float  # k_w [N/m]
+
+class SplineLaw(NamedTuple):
+    """Parameters of the floating-spline support law (see spline_support)."""
+
+    stiffness: float  # k_w, bending stiffness of the spline shaft [N/m]
     damping_x: float  # c_wx [N s/m]
     damping_y: float  # c_wy [N s/m]
-    stick_limit: float  # S1 [m]
-    clearance: float  # S2 [m]
-    friction: float  # tau_0 F_N [N]
-    friction_velocity: float  # v_eps of tanh(v / v_eps) [m/s]
+    stick_limit: float  # S1 = tau_0 F_N / k_w, elastic range about the stick point [m]
+    clearance: float  # S2, floating range of the spline teeth [m]
+    friction: float  # friction limit tau_0 F_N [N]
     friction_damping: float  # c_m [N s/m]
-    width_stick: float  # width of the switch at S1 [m]
-    width_clearance: float  # width of the switch at S2 [m]
+    stop_width: float  # width of the C1 ramp where the stop engages [m]
 
 
-def spline_force(x, y, vx, vy, law: SplineLaw, ops=NumpyOps):
-    """Support force on a floating pinion (Fx, Fy) [N] from its lateral
-    displacement (x, y) [m] and velocity [m/s] (spec section 3):
-    - R < S1: the spline shaft bends elastically, k_w R with damping c_w;
-    - S1 <= R <= S2: the spline teeth slide: friction tau_0 F_N tanh(R'/v_eps)
-      (regularised sgn) plus friction damping c_m R';
-    - R > S2: the shaft bends again on the excess, k_w (R - S2) + c_w, plus friction.
-    The region switches are C1 smooth steps, so that an explicit integrator sees
-    a continuous force."""
-    r = ops.sqrt(x * x + y * y + 1e-24)
-    r_dot = (x * vx + y * vy) / r
-    sliding = smooth_step((r - law.stick_limit) / law.width_stick, ops)
-    beyond = smooth_step((r - law.clearance) / law.width_clearance, ops)
-    friction = law.friction * ops.tanh(r_dot / law.friction_velocity) + law.friction_damping * r_dot
-    radial = (1.0 - sliding) * law.stiffness * r + sliding * friction + beyond * law.stiffness * (r - law.clearance)
-    elastic_share = 1.0 - sliding + beyond
-    fx = -radial * x / r - elastic_share * law.damping_x * vx
-    fy = -radial * y / r - elastic_share * law.damping_y * vy
-    return fx, fy
+NO_DIRECTION = 1e-15  # [m] regularises the unit vector of a vanishing displacement
+
+
+def spline_support(x, y, vx, vy, px, py, law: SplineLaw, ops=NumpyOps):
+    """Support force on a floating pinion (Fx, Fy) [N] and the rate of its
+    spline slip (px', py') [m/s], from the pinion's lateral displacement (x, y)
+    [m], its velocity [m/s] and the slip (px, py) [m], the point about which
+    the spline shaft bends (where the spline last stuck).
+
+    Dupont's elasto-plastic friction model (Dupont, Hayward, Armstrong,
+    Altpeter, IEEE Trans. Autom. Control 47(5), 2002) in the plane, in series
+    with the bending of the spline shaft, and the stop of the floating range
+    in parallel (spec section 3 zones):
+    - bending e = (x, y) - p holds k_w e while |e| < S1 = tau_0 F_N / k_w: the
+      spline sticks, nothing slides, however long the force lasts;
+    - at |e| = S1 the teeth slide: p moves with the part of the velocity that
+      would bend the shaft further, p' = max(e_hat . v, 0) e_hat, and the
+      force stays at the friction limit tau_0 F_N (capped there, so that the
+      overshoot of |e| past S1 within one explicit step changes no force).
+      Dupont's breakaway displacement z_ba equals S1 (z_ss): no micro-slip
+      below the limit, so a force below tau_0 F_N is held with no creep.
+    - beyond the floating range, R > S2 + S1 (the slip has used up S2), the
+      shaft bends again on the excess, k_w (R - S2 - S1) (C1 ramp over
+      stop_width), on top of the sliding friction: the paper's
+      tau_0 F_N + k_w (R - S2) to within S1.
+    Damping: c_w on the bending rate v - p', c_m on the sliding rate p', c_w
+    on R' against the stop. Without friction (tau_0 = 0) the pinion floats
+    freely up to the stop."""
+    ex, ey = x - px, y - py
+    bend = ops.sqrt(ex * ex + ey * ey + NO_DIRECTION * NO_DIRECTION)
+    held = ops.minimum(law.stiffness * bend, law.friction) / bend
+    outward = ops.maximum(ex * vx + ey * vy, 0.0) / bend
+    slip = ops.where(bend >= law.stick_limit, outward / bend, ops.const(0.0))
+    dpx, dpy = slip * ex, slip * ey
+    r = ops.sqrt(x * x + y * y + NO_DIRECTION * NO_DIRECTION)
+    beyond = r - law.clearance - law.stick_limit
+    engaged = ops.minimum(ops.maximum(beyond / law.stop_width, 0.0), 1.0)
+    stop = law.stiffness * smooth_ramp(beyond, law.stop_width, ops) / r
+    fx = -(held * ex + stop * x) - law.damping_x * (vx - dpx + engaged * vx) - law.friction_damping * dpx
+    fy = -(held * ey + stop * y) - law.damping_y * (vy - dpy + engaged * vy) - law.friction_damping * dpy
+    return fx, fy, dpx, dpy

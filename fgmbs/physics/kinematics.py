@@ -134,10 +134,18 @@ class Kinematics:
     nominal_force: dict[str, float]  # mesh -> nominal normal mesh force [N]
     output_torque: float  # torque that balances the input at the output body [N m]
 
-    def rotation_sense(self, gear: Gear) -> float:
-        """+1 if the gear turns counter-clockwise in its (a, b) lateral coordinates."""
-        a, b = gear.lateral_axes
-        return float(np.sign(np.cross(a, b) @ self.spin[gear.name]))
+
+def gear_frame(gear: Gear, spin: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Orthonormal frame (e1, e2) of the plane perpendicular to a gear's axis,
+    with e1 x e2 = spin (the unit vector of its nominal angular velocity), so
+    that angles counted from e1 towards e2 grow in the gear's sense of
+    rotation. e1 is the gear's first lateral axis projected onto that plane,
+    or its second lateral axis if the first lies along the gear axis (a face
+    gear whose lateral coordinates hold its own axis)."""
+    first, second = gear.lateral_axes  # two different world axes: at most one lies along the gear axis
+    e1 = _perp(first, gear.axis)
+    e1 = _unit(e1 if np.linalg.norm(e1) > 1e-9 else _perp(second, gear.axis))
+    return e1, np.cross(spin, e1)
 
 
 def kinematics(t: Transmission) -> Kinematics:

@@ -34,7 +34,7 @@ from fgmbs.physics import involute as inv
 from fgmbs.physics.face_gear import FaceGearGeometry, face_gear_geometry
 from fgmbs.physics.tooth_compliance import beam_compliance, foundation_compliance, hertz_compliance
 
-VERSION = 5  # bump when the results of this module change (invalidates cached curves)
+VERSION = 6  # bump when the results of this module change (invalidates cached curves)
 
 
 @dataclass(frozen=True)
@@ -63,6 +63,10 @@ class PairStiffness:
     profile_contact_ratio: float  # eps_alpha (face-gear pairs: mean over the face width)
     overlap_ratio: float  # eps_beta (face-gear pairs: the contact line's spread across the face in base pitches)
     settings: LtcaSettings
+    # mesh position at which a driver flank passes the pitch point in the layout's reference plane: mid-face of a
+    # cylindrical pair, the slice at the face-gear pitch radius m z / 2 (alpha_L = alpha_n) of a face-gear pair;
+    # the multibody model adds it to the layout's mesh phase (fgmbs.physics.mesh_phasing) [cycles, in [0, 1)]
+    pitch_position: float
     face_gear: FaceGearGeometry | None = None
 
     def dphi(self, torque):
@@ -268,11 +272,16 @@ def _cylindrical_points(driver: Gear, driven: Gear, settings: LtcaSettings):
         return _Points(k, j, c1, c2, gap, share[k, j])
 
     hertz = hertz_compliance(width / np.cos(path.base_helix_angle), _material(driver), _material(driven))
+    # the pitch point lies T1P = r_b1 tan(alpha_t) from T1; at mid-face (y = b/2) a contact line reaches it when
+    # (s + k) p_b + (b/2) tan(beta_b) = T1P - T1A
+    pitch_xi = r1.base * np.tan(inv.transverse_pressure_angle(driver)) - path.start
+    pitch_position = (pitch_xi - 0.5 * path.face_width * np.tan(path.base_helix_angle)) / path.base_pitch
     info = {
         "profile_contact_ratio": path.contact_ratio,
         "overlap_ratio": path.overlap_ratio,
         "contact_ratio": path.total_contact_ratio,
         "face_gear": None,
+        "pitch_position": float(pitch_position % 1.0),
     }
     return points, hertz, r1.base, width, info
 
@@ -306,11 +315,16 @@ def _face_points(pinion: Gear, face: Gear, settings: LtcaSettings):
         return _Points(k, j, c1, c2, gap, share[k, j])
 
     per_slice = (u_end - u_start) / p_b
+    # at the face-gear pitch radius (alpha_L = alpha_n) the contact passes the pinion's pitch circle,
+    # u = r_b tan(alpha_L), when u_start[0] + (s + k) p_b + r_b (alpha_L - alpha[0]) reaches it
+    alpha_p = float(geo.pressure_angle(geo.pitch_radius))
+    pitch_position = (r1.base * np.tan(alpha_p) - u_start[0] - r1.base * (alpha_p - alpha[0])) / p_b
     info = {
         "profile_contact_ratio": float(per_slice.mean()),
         "overlap_ratio": float(shift[-1] / p_b),
         "contact_ratio": None,  # counted from the contact below
         "face_gear": geo,
+        "pitch_position": float(pitch_position % 1.0),
     }
     return points, hertz_compliance(width, _material(pinion), _material(face)), r1.base, width, info
 
@@ -366,5 +380,6 @@ def pair_stiffness(
         profile_contact_ratio=float(info["profile_contact_ratio"]),
         overlap_ratio=float(info["overlap_ratio"]),
         settings=settings,
+        pitch_position=info["pitch_position"],
         face_gear=info["face_gear"],
     )

@@ -26,9 +26,9 @@ class StepChoice:
     highest_frequency: float  # highest undamped natural frequency [Hz]
 
 
-def eigenvalues(asm: Assembly, with_friction_slope: bool = True) -> np.ndarray:
+def eigenvalues(asm: Assembly) -> np.ndarray:
     """Eigenvalues of the first-order state matrix of the linearised system [1/s]."""
-    m, c, k = asm.linear_matrices(with_friction_slope)
+    m, c, k = asm.linear_matrices()
     inv_m = np.diag(1.0 / np.diag(m))
     n = asm.n
     a = np.block([[np.zeros((n, n)), np.eye(n)], [-inv_m @ k, -inv_m @ c]])
@@ -44,9 +44,10 @@ def natural_frequencies(asm: Assembly) -> np.ndarray:
 
 
 def choose_step(asm: Assembly) -> StepChoice:
-    """Largest step that is stable for the linearised model (including the
-    slope of the regularised spline friction) with a margin, and that resolves
-    the fastest mesh cycle."""
+    """Largest step that is stable for the linearised model with a margin, and
+    that resolves the fastest mesh cycle. The sticking spline law adds no
+    stiffness of its own: its slip rate is proportional to the pinion's
+    velocity (rate-independent), and its force is capped at the friction limit."""
     lam = np.abs(eigenvalues(asm)).max()
     stable = STEP_SAFETY * RK4_STABILITY / lam
     mesh = 1.0 / max(k.mesh_frequency for k in asm.kin.meshes.values()) / STEPS_PER_MESH_PERIOD
@@ -59,7 +60,7 @@ def choose_step(asm: Assembly) -> StepChoice:
 def transient_bound(asm: Assembly) -> float:
     """Time for the slowest-decaying elastic mode to fall by TRANSIENT_DECAY
     [s], within TRANSIENT_BOUNDS; the rigid-body rotation (lambda = 0) is left out."""
-    lam = eigenvalues(asm, with_friction_slope=False)
+    lam = eigenvalues(asm)
     decay = -lam.real[np.abs(lam) > 1.0]
     slowest = decay[decay > 0].min()
     return float(np.clip(np.log(TRANSIENT_DECAY) / slowest, *TRANSIENT_BOUNDS))

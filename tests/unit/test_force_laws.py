@@ -44,40 +44,79 @@ def test_bearing_force_is_linear_beyond_clearance():
     assert force_laws.bearing_force(15e-6, 0.2, 2e8, 1e4, 10e-6) == pytest.approx(2e8 * 5e-6 + 1e4 * 0.2)
 
 
-SPLINE = force_laws.SplineLaw(2e11, 3e4, 2e4, 0.1e-6, 50e-6, 2e4, 0.01, 3e3, 0.1e-6, 0.5e-6)
+# k_w, c_wx, c_wy, S1 = tau_0 F_N / k_w, S2, tau_0 F_N, c_m, stop ramp width
+SPLINE = force_laws.SplineLaw(2e11, 3e4, 2e4, 2e4 / 2e11, 50e-6, 2e4, 3e3, 0.5e-6)
 
 
-def test_spline_force_opposes_displacement_in_every_zone():
-    for r in (0.05e-6, 20e-6, 80e-6):
-        for angle in np.linspace(0, 2 * np.pi, 7):
-            x, y = r * np.cos(angle), r * np.sin(angle)
-            # moving outward: elastic part and friction both push back toward the centre
-            fx, fy = force_laws.spline_force(x, y, 0.01 * np.cos(angle), 0.01 * np.sin(angle), SPLINE)
-            assert fx * x + fy * y < 0
+def spline(x, y, vx, vy, px=0.0, py=0.0, law=SPLINE, ops=force_laws.NumpyOps):
+    return force_laws.spline_support(x, y, vx, vy, px, py, law, ops)
 
 
-def test_spline_law_is_continuous_across_its_zones():
-    # along a ray leaving the centre (at R = 0 itself the radial direction, and so friction's, is undefined)
-    r = np.linspace(1e-9, 100e-6, 200001)
-    fx, _ = force_laws.spline_force(r, 0 * r, 0.02 + 0 * r, 0 * r, SPLINE)
-    # largest jump between neighbouring samples, against the elastic slope k_w dr:
-    # the smoothed switches keep the law Lipschitz (no step an explicit integrator would chatter on)
-    dr = r[1] - r[0]
-    assert np.abs(np.diff(fx)).max() < 10 * SPLINE.stiffness * dr
-
-
-def test_spline_beyond_s2_is_elastic_on_the_excess():
+def test_sticking_spline_bends_about_its_stick_point_and_never_slips_below_the_limit():
     law = SPLINE
-    fx, _ = force_laws.spline_force(70e-6, 0.0, 1.0, 0.0, law)  # fast outward sliding: friction saturated
-    expected = (
-        -(
-            law.stiffness * (70e-6 - law.clearance)
-            + law.friction * np.tanh(1.0 / law.friction_velocity)
-            + law.friction_damping * 1.0
-        )
-        - law.damping_x * 1.0
-    )
-    assert fx == pytest.approx(expected, rel=1e-9)
+    p = np.array([3e-6, -1e-6])  # where it stuck
+    for bend in (0.0, 0.3 * law.stick_limit, 0.999 * law.stick_limit):
+        for angle in np.linspace(0, 2 * np.pi, 7):
+            e = bend * np.array([np.cos(angle), np.sin(angle)])
+            v = np.array([0.05, -0.02])  # any velocity
+            fx, fy, dpx, dpy = spline(*(p + e), *v, *p)
+            # elastic zone: k_w e + c_w e', no slip at all (exactly 0: nothing creeps below the limit)
+            assert (dpx, dpy) == (0.0, 0.0)
+            assert fx == pytest.approx(-law.stiffness * e[0] - law.damping_x * v[0], abs=1e-6)
+            assert fy == pytest.approx(-law.stiffness * e[1] - law.damping_y * v[1], abs=1e-6)
+
+
+def test_sliding_spline_holds_the_friction_limit_and_slips_with_the_outward_velocity():
+    law = SPLINE
+    angle = 0.7
+    n = np.array([np.cos(angle), np.sin(angle)])
+    t = np.array([-n[1], n[0]])
+    for overshoot in (1.0, 1.5, 3.0):  # |e| at and past S1: the force stays capped at tau_0 F_N
+        e = overshoot * law.stick_limit * n
+        v = 0.02 * n + 0.01 * t  # outward and sideways
+        fx, fy, dpx, dpy = spline(*e, *v, law=law._replace(damping_x=0.0, damping_y=0.0, friction_damping=0.0))
+        assert np.hypot(fx, fy) == pytest.approx(law.friction, rel=1e-9)
+        assert np.array([fx, fy]) @ n == pytest.approx(-law.friction, rel=1e-9)  # against the slip
+        # Prandtl's flow rule: the slip takes the velocity's component along the bending, the rest bends
+        np.testing.assert_allclose([dpx, dpy], 0.02 * n, rtol=1e-9)
+    # moving back inward it sticks at once and unloads elastically
+    assert spline(*(law.stick_limit * n), *(-0.02 * n))[2:] == (0.0, 0.0)
+
+
+def test_spline_beyond_its_floating_range_bends_again_on_the_excess():
+    law = SPLINE._replace(damping_x=0.0, damping_y=0.0, friction_damping=0.0)
+    r = 70e-6
+    slip = r - law.stick_limit  # slid out to r at the friction limit
+    fx, _, _, _ = spline(r, 0.0, 0.01, 0.0, slip, 0.0, law=law)
+    # friction limit plus k_w on what lies beyond S2 + S1 (where the slip has used up S2), less the ramp's w/2
+    beyond = r - law.clearance - law.stick_limit - law.stop_width / 2
+    assert fx == pytest.approx(-(law.friction + law.stiffness * beyond), rel=1e-12)
+
+
+def test_spline_force_is_continuous_in_the_displacement():
+    # along a ray, across the friction limit and the stop: Lipschitz with about the elastic slope k_w
+    r = np.linspace(1e-9, 100e-6, 200001)
+    fx, _, _, _ = spline(r, 0 * r, 0.0 * r, 0 * r)
+    assert np.abs(np.diff(fx)).max() <= 1.001 * SPLINE.stiffness * (r[1] - r[0])
+
+
+def test_frictionless_spline_floats_freely_to_its_stop():
+    law = SPLINE._replace(friction=0.0, stick_limit=0.0, damping_x=0.0, damping_y=0.0, friction_damping=0.0)
+    for r in (1e-6, 30e-6, 49e-6):
+        assert spline(r, 0.0, 0.0, 0.0, law=law)[0] == 0.0
+    assert spline(60e-6, 0.0, 0.0, 0.0, law=law)[0] == pytest.approx(-law.stiffness * (10e-6 - 0.25e-6))
+
+
+def test_symbolic_spline_law_equals_numpy_law():
+    for state in (
+        (0.05e-6, 0.02e-6, 0.01, -0.02, 0.0, 0.0),
+        (20e-6, 5e-6, 0.01, 0.003, 19.95e-6, 5e-6),
+        (60e-6, 0, 0.1, 0, 59e-6, 0),
+    ):
+        expected = spline(*state)
+        got = spline(*(esym.Real(v) for v in state), ops=SymbolicOps)
+        for g, e in zip(got, expected):
+            assert float(g.Evaluate()) == pytest.approx(e, rel=1e-12, abs=1e-12)
 
 
 def test_rectangular_curve_has_the_requested_mean_and_range():
