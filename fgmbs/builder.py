@@ -47,7 +47,6 @@ class SymbolicOps:
 
     minimum = staticmethod(esym.min)
     maximum = staticmethod(esym.max)
-    tanh = staticmethod(esym.tanh)
     sqrt = staticmethod(esym.sqrt)
     sin = staticmethod(esym.sin)
     cos = staticmethod(esym.cos)

@@ -16,7 +16,6 @@ class NumpyOps:
 
     minimum = staticmethod(np.minimum)
     maximum = staticmethod(np.maximum)
-    tanh = staticmethod(np.tanh)
     sqrt = staticmethod(np.sqrt)
     sin = staticmethod(np.sin)
     cos = staticmethod(np.cos)
@@ -55,12 +54,6 @@ def bearing_force(q, v, k, c, b, ops=NumpyOps):
     """Bearing reaction along one lateral coordinate [N]: k f(q, b_d) + c q'
     (spec section 3), acting against the displacement q [m]."""
     return k * dead_zone(q, b, ops) + c * v
-
-
-def smooth_step(s, ops=NumpyOps):
-    """C1 step from 0 (s <= -1/2) to 1 (s >= 1/2): 3u^2 - 2u^3, u = s + 1/2."""
-    u = ops.minimum(ops.maximum(s + 0.5, 0.0), 1.0)
-    return u * u * (3.0 - 2.0 * u)
 
 
 def smooth_ramp(x, width, ops=NumpyOps):
