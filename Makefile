@@ -4,7 +4,7 @@ PYTHON ?= python3
 VENV ?= .venv
 BIN = $(VENV)/bin
 
-.PHONY: demo test test-slow studies bench lint clean vulkan
+.PHONY: demo test test-slow studies bench lint clean vulkan model-docs
 
 $(BIN)/.installed: setup.cfg pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -34,6 +34,9 @@ studies: $(BIN)/.installed  ## every study of the paper: figures, tables, result
 bench: $(BIN)/.installed  ## speed of the baseline model against the scipy reference, and of the LTCA
 	$(BIN)/python scripts/bench.py
 	$(BIN)/python scripts/bench_ltca.py
+
+model-docs: $(BIN)/.installed  ## regenerate the key reference in models/README.md and the JSON Schema from the loader's schema
+	$(BIN)/python -m fgmbs.model.schema_docs
 
 lint: $(BIN)/.installed  ## ruff lint and format check
 	$(BIN)/ruff check fgmbs tests scripts

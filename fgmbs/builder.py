@@ -144,7 +144,8 @@ class ExudynModel:
     coordinate_sensors: dict[str, int]  # body -> sensor of its node coordinates
     velocity_sensors: dict[str, int]  # body -> sensor of its node velocities
     slip_sensors: dict[str, int]  # floating pinion -> sensor of its spline slip (slip node velocities)
-    node: dict[str, int]
+    node: dict[str, int]  # body -> its Exudyn node
+    slip_nodes: dict[str, int]  # floating pinion -> the node whose velocity is its spline slip
     user_functions: list = field(default_factory=list)  # kept alive for Exudyn
 
 
@@ -238,7 +239,7 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray, slip0: np.ndarray) -> E
         for gear, n in slip_node.items()
     }
     mbs.Assemble()
-    return ExudynModel(sc, mbs, asm, coordinates, velocities, slips, node, keep)
+    return ExudynModel(sc, mbs, asm, coordinates, velocities, slips, node, slip_node, keep)
 
 
 def _sized_force_function(mbs, item, make_law, size: int):

@@ -4,11 +4,64 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
+import warnings
 from pathlib import Path
 
-from fgmbs.model import ModelError, load_model
+from fgmbs.model import ModelError, RunError, load_model
 from fgmbs.model.loader import parse_value
+
+
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one sentence, like every other error of fgmbs (argparse
+    prints its whole usage block before the message)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {message}; see {self.prog} --help\n")
+
+
+def _positive(what: str, example: str, kind=float):
+    """argparse type of a finite number > 0: a zero or negative duration or step
+    would reach Exudyn as a range error with a traceback."""
+
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"expected {what} > 0, e.g. {example}, got {text!r}")
+        return value
+
+    return parse
+
+
+DURATION = _positive("a simulated time [s]", "--duration 0.5")
+TOLERANCE = _positive("a standard error of the coefficients", "--tolerance 0.01")
+MAX_DURATION = _positive("a simulated time [s]", "--max-duration 20")
+STEP = _positive("a time step [s]", "--step 5e-6")
+WORKERS = _positive("a number of processes", "--workers 2", int)
+
+
+def _add_precision_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--tolerance",
+        type=TOLERANCE,
+        metavar="SE",
+        help="average on, whole periods at a time, until every coefficient's standard error is below SE",
+    )
+    p.add_argument(
+        "--max-duration",
+        type=MAX_DURATION,
+        metavar="S",
+        help="longest simulated time with --tolerance [s] (default: ten planned averaging windows)",
+    )
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning of fgmbs (a plausibility note, a short run) as one line, without Python's source line."""
+    print(f"fgmbs: warning: {message}", file=sys.stderr)
 
 
 def _overrides(pairs: list[str]) -> dict:
@@ -26,7 +79,14 @@ def run(args) -> int:
     from fgmbs.report import plot_coefficients, summary, table
 
     model = load_model(args.model, _overrides(args.set))
-    done = run_model(model, duration=args.duration, step=args.step, progress=not args.quiet)
+    done = run_model(
+        model,
+        duration=args.duration,
+        step=args.step,
+        progress=not args.quiet,
+        tolerance=args.tolerance,
+        max_duration=args.max_duration,
+    )
     results, asm, ls = done.results, done.assembly, done.load_sharing
     data = summary(results, ls, asm)
     out = Path(args.out) if args.out else Path("results") / model.name
@@ -61,10 +121,10 @@ def run(args) -> int:
 
 def sweep(args) -> int:
     from fgmbs.model.loader import check_override_names
-    from fgmbs.studies.cases import cartesian
+    from fgmbs.studies.cases import cartesian, invalid_cases
     from fgmbs.studies.execute import run_sweep
     from fgmbs.studies.store import Store
-    from fgmbs.studies.table import write_tables
+    from fgmbs.studies.table import standard_errors, write_tables
 
     if len(args.param) != len(args.values):
         raise ModelError(
@@ -73,8 +133,22 @@ def sweep(args) -> int:
     grid = {name: [parse_value(v) for v in values.split(",")] for name, values in zip(args.param, args.values)}
     fixed = _overrides(args.set)
     check_override_names(args.model, list(grid) + list(fixed))
-    load_model(args.model, fixed)  # a broken model file fails here, once, not in every case
-    cases = cartesian(args.model, grid, fixed, args.duration, args.step)
+    cases = cartesian(args.model, grid, fixed, args.duration, args.step, args.tolerance, args.max_duration)
+    # every case's values are checked before anything runs: a sweep in which no case can load is refused
+    # with its first sentence; where only some can (a combination of a cartesian grid may be invalid while
+    # its values alone are not, and cannot be left out), the others run and the invalid ones are recorded
+    # as failed, listed here first so that nobody waits for the sweep to learn it
+    invalid = invalid_cases(cases)
+    if len(invalid) == len(cases):
+        raise ModelError(invalid[0][1])
+    if invalid:
+        print(
+            f"fgmbs: {len(invalid)} of {len(cases)} cases have invalid values; they are recorded as failed "
+            "and the others run:",
+            file=sys.stderr,
+        )
+        for case, error in invalid:
+            print(f"  {_values(case.params)}: {error}", file=sys.stderr)
     out = Path(args.out) if args.out else Path("results") / "sweeps" / f"{Path(args.model).stem}-{'-'.join(grid)}"
     rows = run_sweep(
         cases,
@@ -86,14 +160,34 @@ def sweep(args) -> int:
     )
     csv_path, json_path = write_tables(rows, out, args.json)
     for row in rows:
-        values = ", ".join(f"{k}={v}" for k, v in row["params"].items())
         if row["status"] == "ok":
-            d = row["dlsc"]
-            print(f"{values}: Omega_I {d['Omega_I']:.4f}  Omega_II {d.get('Omega_II', float('nan')):.4f}")
+            errors = standard_errors(row["dlsc"])
+            omega = "  ".join(
+                f"{k} {v:.4f} ± {errors[k]:.4f}" for k, v in row["dlsc"].items() if k.startswith("Omega_")
+            )
+            met = row.get("precision") and ("" if row["precision"]["met"] else " (tolerance not met)")
+            print(f"{_values(row['params'])}: {omega}{met or ''}")
         else:
-            print(f"{values}: failed: {row['error']}")
+            print(f"{_values(row['params'])}: failed: {row['error']}")
     failed = sum(r["status"] != "ok" for r in rows)
     print(f"\n{len(rows)} cases, {failed} failed; wrote {csv_path} and {json_path} (cases kept in {out / 'cases'})")
+    return _failure_status(rows)
+
+
+def _values(params: dict) -> str:
+    return ", ".join(f"{k}={v}" for k, v in params.items()) or "baseline"
+
+
+def _failure_status(rows: list[dict], what: str = "") -> int:
+    """Exit status of a sweep or study: 1 when every case failed (nothing useful was computed), else 0;
+    a partial failure is said on stderr, its cases are in the table with their errors."""
+    failed, total = sum(r["status"] != "ok" for r in rows), len(rows)
+    if failed == total:
+        first = next(r["error"] for r in rows if r["status"] != "ok")
+        print(f"fgmbs: {what}every one of the {total} cases failed; the first: {first}", file=sys.stderr)
+        return 1
+    if failed:
+        print(f"fgmbs: {what}{failed} of {total} cases failed (their errors are in the table)", file=sys.stderr)
     return 0
 
 
@@ -102,12 +196,14 @@ def study(args) -> int:
 
     load_model(args.model)
     try:
-        report = run_studies(
+        report, parts = run_studies(
             args.names,
             args.model,
             args.out,
             grid=args.grid,
             turns=args.turns,
+            tolerance=args.tolerance,
+            max_duration=args.max_duration,
             scheduler=args.scheduler,
             workers=args.workers,
             progress=not args.quiet,
@@ -116,7 +212,9 @@ def study(args) -> int:
         print(f"fgmbs: {exc}", file=sys.stderr)
         return 2
     print(f"wrote {report} and the figures and tables beside it")
-    return 0
+    # each named study must give something: one whose cases all failed (a model without its knobs) fails the
+    # command, while a study with some failed cases still has its figure
+    return max((_failure_status(p["rows"], f"study '{p['name']}': ") for p in parts if p["rows"]), default=0)
 
 
 def stiffness(args) -> int:
@@ -158,7 +256,7 @@ def view(args) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="fgmbs", description="Gear-transmission multibody simulation on Exudyn.")
+    parser = _Parser(prog="fgmbs", description="Gear-transmission multibody simulation on Exudyn.")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("run", help="simulate one model and report its load-sharing coefficients")
     p.add_argument("model", help="model file, e.g. models/fgdpsts.toml")
@@ -169,15 +267,21 @@ def main(argv: list[str] | None = None) -> int:
         metavar="NAME=VALUE",
         help="a named study knob or a dotted model key (repeatable)",
     )
-    p.add_argument("--duration", type=float, help="simulated time [s] (default: transient + averaging turns)")
-    p.add_argument("--step", type=float, help="time step [s] (default: chosen from the linearised model)")
+    p.add_argument("--duration", type=DURATION, help="simulated time [s] (default: transient + averaging turns)")
+    _add_precision_options(p)
+    p.add_argument("--step", type=STEP, help="time step [s] (default: chosen from the linearised model)")
     p.add_argument("--out", help="results folder (default: results/MODEL_NAME)")
     p.add_argument("--json", help="also write the JSON summary here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--rerun", metavar="FILE.rrd", help="write a 3D playback recording for the rerun viewer")
     p.add_argument("--rerun-spawn", action="store_true", help="stream the playback to a new rerun viewer")
     p.add_argument("--rerun-port", type=int, default=9876, help="port of the spawned viewer (on 127.0.0.1)")
-    p.add_argument("--rerun-rate", type=float, metavar="HZ", help="decimate the playback to this sample rate")
+    p.add_argument(
+        "--rerun-rate",
+        type=_positive("a sample rate [Hz]", "--rerun-rate 2000"),
+        metavar="HZ",
+        help="decimate the playback to this sample rate",
+    )
     p.add_argument(
         "--amplification",
         type=float,
@@ -200,16 +304,23 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("sweep", help="run the cartesian product of knob values, one simulation per case")
     p.add_argument("model")
     p.add_argument("--param", action="append", required=True, metavar="NAME", help="a knob or dotted model key")
-    p.add_argument("--values", action="append", required=True, metavar="V1,V2,...", help="values of the --param before")
+    p.add_argument(
+        "--values",
+        action="append",
+        required=True,
+        metavar="V1,V2,...",
+        help="values of the --param before (--values=-1,0 when the first is negative)",
+    )
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="fixed override for every case")
-    p.add_argument("--duration", type=float, help="simulated time per case [s]")
-    p.add_argument("--step", type=float, help="time step [s]")
+    p.add_argument("--duration", type=DURATION, help="simulated time per case [s]")
+    _add_precision_options(p)
+    p.add_argument("--step", type=STEP, help="time step [s]")
     p.add_argument("--out", help="results folder (default: results/sweeps/MODEL-PARAMS)")
     p.add_argument("--json", help="also write the JSON table here")
     p.add_argument(
         "--scheduler", help="Dask scheduler address (tcp://host:8786), or 'serial'; default: local processes"
     )
-    p.add_argument("--workers", type=int, help="local worker processes (default: one per core)")
+    p.add_argument("--workers", type=WORKERS, help="local worker processes (default: one per core)")
     p.add_argument("--retry-failed", action="store_true", help="run again the cases that failed before")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=sweep)
@@ -224,9 +335,16 @@ def main(argv: list[str] | None = None) -> int:
         default="paper",
         help="paper: the paper's ranges; reduced: end points and short runs (a smoke test)",
     )
-    p.add_argument("--turns", type=int, default=2, help="O10 turns averaged per case (paper grid)")
+    p.add_argument(
+        "--turns",
+        type=_positive("a number of turns", "--turns 2", int),
+        default=2,
+        help="turns of the slowest excitation (O10 in the reference machine) averaged per case (paper grid); "
+        "with --tolerance the first of them",
+    )
+    _add_precision_options(p)
     p.add_argument("--scheduler", help="Dask scheduler address, or 'serial'; default: local processes")
-    p.add_argument("--workers", type=int)
+    p.add_argument("--workers", type=WORKERS)
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=study)
     args = parser.parse_args(argv)
@@ -234,9 +352,14 @@ def main(argv: list[str] | None = None) -> int:
     from fgmbs.studies.execute import SweepInterrupted
 
     try:
-        return args.func(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return args.func(args)
     except ModelError as exc:
         print(f"fgmbs: model error: {exc}", file=sys.stderr)
+        return 2
+    except RunError as exc:
+        print(f"fgmbs: {exc}", file=sys.stderr)
         return 2
     except SimulationDiverged as exc:
         print(f"fgmbs: {exc}", file=sys.stderr)

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from fgmbs.model.transmission import RunError
 from fgmbs.physics import modal
 from fgmbs.physics.assembly import Assembly
 from fgmbs.results import Results
@@ -32,6 +33,7 @@ class PairCoefficient:
     spread: float  # standard error of the per-period means (nan with one period)
     minimum_force_ratio: float  # min instantaneous force / nominal share: < 0 coast flank, 0 contact lost
     mean_global: float  # mean force / global nominal share
+    spread_global: float  # standard error of mean_global's per-period means (nan with one period)
     mean_force: float  # [N]
     mean_torque: float  # mean torque about the driver axis [N m]
 
@@ -43,10 +45,23 @@ class LoadSharing:
     omega: dict[str, float]  # group -> max of the pair means (its own convention)
     omega_global: dict[str, float]  # group -> max of the globally normalised means
     series: dict[str, np.ndarray]  # pair -> coefficient over time (its group's normaliser)
+    omega_pair: dict[str, str]  # group -> the pair whose mean is its Omega (Omega's standard error is that pair's)
+    omega_global_pair: dict[str, str]  # the same for omega_global
+
+    def standard_errors(self) -> dict[str, float]:
+        """Standard error of every reported coefficient: each pair's mean in its
+        group's convention and, where groups have sub-groups, its global mean
+        (Omega_GROUP is one of them); inf where one period cannot give one."""
+        out = {n: p.spread for n, p in self.pairs.items()}
+        if self.omega_global_pair:
+            out.update({f"{n} global": p.spread_global for n, p in self.pairs.items()})
+        return {n: (e if np.isfinite(e) else np.inf) for n, e in out.items()}
 
     def as_dict(self) -> dict:
         """JSON form: Omega_<group>, Omega_<group>_global, pairs, window."""
         out = {f"Omega_{g}": v for g, v in self.omega.items()}
+        out["omega_spread"] = {g: self.pairs[n].spread for g, n in self.omega_pair.items()}
+        out["omega_global_spread"] = {g: self.pairs[n].spread_global for g, n in self.omega_global_pair.items()}
         out.update({f"Omega_{g}_global": v for g, v in self.omega_global.items()})
         out["pairs"] = {
             n: {
@@ -54,6 +69,7 @@ class LoadSharing:
                 "peak": p.peak,
                 "spread": p.spread,
                 "mean_global": p.mean_global,
+                "spread_global": p.spread_global,
                 "min_force_ratio": p.minimum_force_ratio,
             }
             for n, p in self.pairs.items()
@@ -74,10 +90,10 @@ def averaging_window(asm: Assembly, end: float, transient: float) -> Window:
     for period, label in modal.excitation_periods(asm):
         n = int(np.floor(available / period + 1e-9))
         if n >= 1:
-            return Window(end - n * period, end, period, label, n)
-    raise ValueError(
-        f"the run ends at {end:.4g} s, before one mesh cycle after the transient of {transient:.4g} s; "
-        "simulate longer (--duration)"
+            return Window(max(end - n * period, 0.0), end, period, label, n)
+    raise RunError(
+        f"{asm.transmission.source}: the run ends at {end:.4g} s, before one mesh cycle after the transient of "
+        f"{transient:.4g} s; simulate longer (--duration)"
     )
 
 
@@ -87,9 +103,17 @@ def load_sharing(results: Results, asm: Assembly, window: Window | None = None) 
     with sub-groups (the paper's stage II) divided by the mean of the pair's
     own sub-group instead, the global value reported beside it."""
     t = results.time
+    unloaded = [n for n, f in asm.kin.nominal_force.items() if not f > 0]
+    if unloaded:
+        raise RunError(
+            f"{asm.transmission.source}: mesh '{unloaded[0]}' carries no nominal load (input_power_W = "
+            f"{asm.transmission.operating.input_power:g}), so it has no load-sharing coefficient; give the "
+            "operating point a positive power"
+        )
     window = window or averaging_window(asm, float(t[-1]), results.info["transient_s"])
     inside = (t >= window.start - 1e-12) & (t < window.end - 1e-12)
-    period_index = np.minimum(((t[inside] - window.start) / window.period).astype(int), window.periods - 1)
+    # a sample on a period boundary opens the next period, whatever the rounding of its time
+    period_index = np.minimum(((t[inside] - window.start) / window.period + 1e-9).astype(int), window.periods - 1)
     nominal = asm.kin.nominal_force
     mean_force = {n: float(results[f"mesh_force.{n}"][inside].mean()) for n in asm.transmission.meshes}
     normaliser = dict(nominal)
@@ -102,24 +126,36 @@ def load_sharing(results: Results, asm: Assembly, window: Window | None = None) 
         force = results[f"mesh_force.{name}"]
         ratio = force / normaliser[name]
         inside_ratio = ratio[inside]
-        per_period = np.array([inside_ratio[period_index == k].mean() for k in range(window.periods)])
-        spread = float(per_period.std(ddof=1) / np.sqrt(window.periods)) if window.periods > 1 else float("nan")
         k = asm.kin.meshes[name]
         pairs[name] = PairCoefficient(
             mean=float(inside_ratio.mean()),
             peak=float(inside_ratio.max()),
-            spread=spread,
+            spread=_standard_error(inside_ratio, period_index, window.periods),
             minimum_force_ratio=float(force[inside].min() / nominal[name]),
             mean_global=mean_force[name] / nominal[name],
+            spread_global=_standard_error(force[inside] / nominal[name], period_index, window.periods),
             mean_force=mean_force[name],
-            mean_torque=mean_force[name] * k.lever_driver * k.cos_beta,
+            mean_torque=mean_force[name] * k.lever_driver * k.cos_beta_b,
         )
         series[name] = ratio
-    omega = {g.name: max(pairs[n].mean for n in g.pairs) for g in asm.transmission.load_sharing}
-    omega_global = {
-        g.name: max(pairs[n].mean_global for n in g.pairs) for g in asm.transmission.load_sharing if g.sub_groups
+    omega_pair = {g.name: max(g.pairs, key=lambda n: pairs[n].mean) for g in asm.transmission.load_sharing}
+    omega = {g: pairs[n].mean for g, n in omega_pair.items()}
+    omega_global_pair = {
+        g.name: max(g.pairs, key=lambda n: pairs[n].mean_global) for g in asm.transmission.load_sharing if g.sub_groups
     }
-    return LoadSharing(window, pairs, omega, omega_global, series)
+    omega_global = {g: pairs[n].mean_global for g, n in omega_global_pair.items()}
+    return LoadSharing(window, pairs, omega, omega_global, series, omega_pair, omega_global_pair)
+
+
+def _standard_error(values: np.ndarray, period_index: np.ndarray, periods: int) -> float:
+    """Standard error of the mean of the per-period means (nan with one period:
+    one mean has no scatter to estimate)."""
+    counts = np.bincount(period_index, minlength=periods)
+    sampled = counts > 0  # a step longer than the period leaves some periods without a sample
+    if sampled.sum() < 2:
+        return float("nan")
+    per_period = np.bincount(period_index, values, periods)[sampled] / counts[sampled]
+    return float(per_period.std(ddof=1) / np.sqrt(len(per_period)))
 
 
 def dimensionless_time_scale(asm: Assembly, pair: str) -> float:

@@ -1,15 +1,33 @@
 """One simulation from model to load sharing: the chain the command line, the
-studies and the calibration share."""
+studies and the calibration share, with averaging that can continue, whole
+periods at a time, until the coefficients reach a stated standard error."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
 
 from fgmbs.load_sharing import LoadSharing, load_sharing
-from fgmbs.model.transmission import Transmission
-from fgmbs.physics.assembly import Assembly, assemble
+from fgmbs.model.transmission import RunError, Transmission
+from fgmbs.physics.assembly import Assembly
 from fgmbs.results import Results
-from fgmbs.solve import simulate
+from fgmbs.solve import Simulation
+
+MAX_DURATION_FACTOR = 10  # without --max-duration a tolerance run averages at most this many planned windows
+
+
+@dataclass(frozen=True)
+class Precision:
+    """How far tolerance-driven averaging got."""
+
+    tolerance: float  # asked standard error of every pair coefficient [-]
+    standard_error: float  # the largest standard error reached [-] (inf: fewer than two periods)
+    worst: str  # the coefficient that has it (a pair, or "PAIR global")
+    met: bool
+    periods: int  # whole periods averaged
+    max_duration: float  # [s] the limit the run was allowed
 
 
 @dataclass
@@ -18,12 +36,72 @@ class Run:
     assembly: Assembly
     results: Results  # with the coefficient series `dlsc.MESH` added
     load_sharing: LoadSharing
+    precision: Precision | None = None  # with a tolerance only
 
 
-def run(t: Transmission, duration: float | None = None, step: float | None = None, progress: bool = True) -> Run:
-    """Simulate and compute the load-sharing coefficients."""
-    results = simulate(t, duration=duration, step=step, progress=progress)
-    asm = assemble(t)
-    ls = load_sharing(results, asm)
+def run(
+    t: Transmission,
+    duration: float | None = None,
+    step: float | None = None,
+    progress: bool = True,
+    tolerance: float | None = None,
+    max_duration: float | None = None,
+    customize: Callable | None = None,
+) -> Run:
+    """Simulate and compute the load-sharing coefficients. With `tolerance`,
+    averaging continues, whole periods of the slowest excitation at a time,
+    until every pair coefficient's standard error is below it or the run
+    reaches `max_duration` [s] (default: MAX_DURATION_FACTOR planned windows
+    after the transient)."""
+    if tolerance is not None and not (np.isfinite(tolerance) and tolerance > 0):
+        raise RunError(f"{t.source}: --tolerance {tolerance!r}: expected a positive standard error, e.g. 0.01")
+    sim = Simulation(t, duration, step, progress, customize=customize)
+    p = sim.plan
+    sim.advance(p.steps * p.step)
+    precision = None
+    if tolerance is not None:
+        limit = max_duration if max_duration is not None else p.transient + MAX_DURATION_FACTOR * p.periods * p.period
+        if limit < p.duration - 1e-12:
+            sim.close()
+            raise RunError(
+                f"{t.source}: --max-duration {limit:.4g} s is shorter than the planned run of {p.duration:.4g} s; "
+                "give a longer one"
+            )
+        precision = average_to_tolerance(sim, tolerance, limit)
+    sim.close()
+    results = sim.results()
+    ls = load_sharing(results, sim.asm)
+    if precision is not None:
+        results.info["precision"] = asdict(precision)
     results.series.update({f"dlsc.{name}": series for name, series in ls.series.items()})
-    return Run(t, asm, results, ls)
+    return Run(t, sim.asm, results, ls, precision)
+
+
+def periods_for(standard_error: float, periods: int, tolerance: float) -> int:
+    """Fewest whole periods whose standard error falls below `tolerance`, for
+    a per-period scatter s = standard_error sqrt(periods): SE_n = s / sqrt(n)
+    < tolerance  <=>  n > (s / tolerance)^2."""
+    if not np.isfinite(standard_error):
+        return max(periods + 1, 2)
+    scatter = standard_error * np.sqrt(periods)
+    return int(np.floor((scatter / tolerance) ** 2)) + 1
+
+
+def average_to_tolerance(sim: Simulation, tolerance: float, max_duration: float) -> Precision:
+    """Continue `sim` by whole periods until every pair's standard error is
+    below `tolerance` or `max_duration` [s] is reached. Each continuation runs
+    half the periods the scatter so far predicts (`periods_for`), at least one:
+    a scatter estimated from few periods is biased high, and halving the
+    distance stops within a period of the count the scatter implies instead
+    of overshooting it."""
+    p = sim.plan
+    most = int(np.floor((max_duration - p.transient) / p.period + 1e-9))
+    while True:
+        ls = load_sharing(sim.results(), sim.asm)
+        errors = ls.standard_errors()
+        worst = max(errors, key=errors.get)
+        n = ls.window.periods
+        if errors[worst] < tolerance or n >= most:
+            return Precision(tolerance, errors[worst], worst, bool(errors[worst] < tolerance), n, max_duration)
+        needed = max(periods_for(e, n, tolerance) for e in errors.values())
+        sim.advance(p.transient + min(n + max(1, -(-(needed - n) // 2)), most) * p.period)

@@ -8,10 +8,35 @@ import numpy as np
 from fgmbs.physics.assembly import Assembly
 
 
+def axial_forces(asm: Assembly, normal_force: dict) -> tuple[dict, dict]:
+    """Axial force of every helical mesh and thrust of every helical gear [N]
+    from the tooth-normal force F_bn of every mesh (numbers or arrays, mesh ->
+    value; drive flank > 0): ({mesh: F_a}, {gear: thrust}).
+
+    F_a = F_bn sin(beta_b), the axial part of the tooth-normal force (beta_b of
+    ISO 21771), equal to the textbook F_a = F_t tan(beta) with ISO 6336-1's
+    tangential force F_t at the reference circle (as F_t = F_bn cos(alpha_n)
+    cos(beta) and sin(beta_b) = sin(beta) cos(alpha_n)); its sign is the flank's.
+    A gear's thrust is the sum of its meshes' axial forces along its `axis` (as
+    the model file gives it), each in the direction its hand and flank give it
+    (MeshKinematics.axial on the driven gear, the opposite on the driver:
+    Newton's third law)."""
+    axial, thrust = {}, {}
+    for name, k in asm.kin.meshes.items():
+        if not k.base_helix_angle:
+            continue  # spur and face-gear meshes: no helix (a face gear's axial load lies in its normal already)
+        axial[name] = normal_force[name] * np.sin(k.base_helix_angle)
+        for gear, sign in ((k.driven, 1.0), (k.driver, -1.0)):
+            along = sign * float(k.axial @ asm.transmission.gears[gear].axis)
+            thrust[gear] = thrust.get(gear, 0.0) + along * axial[name]
+    return axial, {gear: thrust[gear] for gear in asm.transmission.gears if gear in thrust}  # in file order
+
+
 def element_series(
     asm: Assembly, time: np.ndarray, q: np.ndarray, v: np.ndarray, slip: np.ndarray
 ) -> dict[str, np.ndarray]:
-    """Mesh forces and deflections, bearing and spline forces, spline radial
+    """Mesh forces and deflections, axial forces of the helical meshes and
+    thrusts of the helical gears, bearing and spline forces, spline radial
     displacements and slips, and shaft torques over time."""
     t = asm.transmission
     out = {}
@@ -20,6 +45,9 @@ def element_series(
     for j, name in enumerate(asm.mesh_names):
         out[f"mesh_deflection.{name}"] = x[:, j]
         out[f"mesh_force.{name}"] = force[:, j]
+    axial, thrust = axial_forces(asm, {name: force[:, j] for j, name in enumerate(asm.mesh_names)})
+    out.update({f"mesh_axial_force.{name}": f for name, f in axial.items()})
+    out.update({f"gear_thrust.{gear}": f for gear, f in thrust.items()})
     bearing = asm.bearing_forces(q, v)
     for i, b in enumerate(t.bearings):
         out[f"bearing_force.{b.gear}"] = bearing[:, 2 * i : 2 * i + 2]

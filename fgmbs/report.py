@@ -10,6 +10,7 @@ import numpy as np
 
 from fgmbs.load_sharing import LoadSharing, dimensionless_time_scale
 from fgmbs.physics.assembly import Assembly
+from fgmbs.postprocess import axial_forces
 from fgmbs.results import Results
 
 
@@ -29,10 +30,15 @@ def summary(results: Results, ls: LoadSharing, asm: Assembly) -> dict:
         "wall_s": info["wall_s"],
         "steps_per_s": info["steps_per_s"],
         "transient_s": info["transient_s"],
+        "averaging_floor_periods": info["averaging_floor_periods"],
+        "warnings": info["warnings"],
+        # tolerance-driven averaging (fgmbs.pipeline.Precision), null without --tolerance
+        "precision": info.get("precision"),
         "dlsc": ls.as_dict(),
         "mean_torque_Nm": {n: p.mean_torque for n, p in ls.pairs.items()},
         "min_force_ratio": mins,
         "nominal_force_N": asm.kin.nominal_force,
+        **_axial_summary(ls, asm),
         "mesh_stiffness": {
             n: {"source": m.stiffness.source, "mean_N_per_mm": m.stiffness.mean / 1e3}
             for n, m in asm.transmission.meshes.items()
@@ -45,8 +51,20 @@ def summary(results: Results, ls: LoadSharing, asm: Assembly) -> dict:
     }
 
 
-def _fmt(x: float, digits: int = 4) -> str:
-    return "—" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
+def _axial_summary(ls: LoadSharing, asm: Assembly) -> dict:
+    """Axial force of every helical mesh and thrust of every helical gear [N]
+    (fgmbs.postprocess.axial_forces): the mean over the averaging window, from
+    the mean mesh forces (the map is linear), beside the value at the nominal load."""
+    mean = axial_forces(asm, {n: p.mean_force for n, p in ls.pairs.items()})
+    nominal = axial_forces(asm, asm.kin.nominal_force)
+    return {
+        key: {name: {"mean": float(m[name]), "nominal": float(n[name])} for name in m}
+        for key, m, n in zip(("mesh_axial_force_N", "gear_thrust_N"), mean, nominal)
+    }
+
+
+def _fmt(x: float, digits: int = 4, no_error: str = "—") -> str:
+    return no_error if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
 
 
 def table(data: dict, paper: dict) -> str:
@@ -55,7 +73,8 @@ def table(data: dict, paper: dict) -> str:
     pairs = d["pairs"]
     ref = paper.get("Omega", {})
     ref_torque = paper.get("mean_torque_Nm", {})
-    rows = [("coefficient", "fgmbs", "± spread", "paper", "fgmbs − paper", "min F/F_nom")]
+    no_error = f"none ({d['window_period']['periods']} period)"  # one period mean has no scatter to estimate
+    rows = [("coefficient", "fgmbs", "± std. error", "paper", "fgmbs − paper", "min F/F_nom")]
     for name in pairs:
         p = pairs[name]
         r = ref.get(name)
@@ -63,16 +82,24 @@ def table(data: dict, paper: dict) -> str:
             (
                 f"Ω{name}",
                 _fmt(p["mean"]),
-                _fmt(p["spread"]),
+                _fmt(p["spread"], no_error=no_error),
                 _fmt(r) if r else "",
                 f"{p['mean'] - r:+.4f}" if r else "",
                 _fmt(p["min_force_ratio"], 3),
             )
         )
+    errors = {**d["omega_spread"], **{f"{g}_global": e for g, e in d["omega_global_spread"].items()}}
     for key in sorted(k for k in d if k.startswith("Omega_")):
         r = paper.get(key)
         rows.append(
-            (key.replace("Omega_", "Ω_"), _fmt(d[key]), "", _fmt(r) if r else "", f"{d[key] - r:+.4f}" if r else "", "")
+            (
+                key.replace("Omega_", "Ω_"),
+                _fmt(d[key]),
+                _fmt(errors[key.removeprefix("Omega_")], no_error=no_error),
+                _fmt(r) if r else "",
+                f"{d[key] - r:+.4f}" if r else "",
+                "",
+            )
         )
     rows.append(("", "", "", "", "", ""))
     rows.append(("mean torque [N·m]", "fgmbs", "", "paper", "difference", ""))
@@ -81,10 +108,27 @@ def table(data: dict, paper: dict) -> str:
         rows.append(
             (f"T{name}", f"{value:.1f}", "", f"{r:.1f}" if r else "", f"{(value - r) / r:+.2%}" if r else "", "")
         )
+    if data.get("mesh_axial_force_N"):  # helical meshes; summaries written before issue 11 have none
+        rows.append(("", "", "", "", "", ""))
+        rows.append(("axial force [N]", "fgmbs", "", "nominal", "difference", ""))
+        for name, f in data["mesh_axial_force_N"].items():
+            change = f"{(f['mean'] - f['nominal']) / f['nominal']:+.2%}"
+            rows.append((f"Fa{name}", f"{f['mean']:.0f}", "", f"{f['nominal']:.0f}", change, ""))
+        # a thrust can be nominally zero (an idler between two meshes): its difference in N
+        rows.append(("thrust along axis [N]", "fgmbs", "", "nominal", "difference", ""))
+        for gear, f in data["gear_thrust_N"].items():
+            rows.append((gear, f"{f['mean']:+.0f}", "", f"{f['nominal']:+.0f}", f"{f['mean'] - f['nominal']:+.0f}", ""))
     widths = [max(len(str(row[i])) for row in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip() for row in rows]
     w = data["dlsc"]["window_s"]
     per = data["dlsc"]["window_period"]
+    precision = data.get("precision")
+    if precision:
+        reached = "reached" if precision["met"] else f"NOT reached within {precision['max_duration']:.4g} s"
+        lines.append(
+            f"\nstandard error ≤ {precision['tolerance']:g} {reached}: largest {precision['standard_error']:.4f} "
+            f"(Ω{precision['worst']}) after {precision['periods']} periods"
+        )
     lines.append(
         f"\naveraged over {w[0]:.4f}–{w[1]:.4f} s: {per['periods']} × {per['period_s']:.4f} s "
         f"({per['excitation']}); step {data['step_s']:.3g} s ({data['step_reason']}; highest natural "
@@ -141,7 +185,9 @@ def plot_coefficients(results: Results, ls: LoadSharing, asm: Assembly, path: st
 
 def stiffness_summary(t, pairs: dict) -> dict:
     """JSON-ready LTCA summary of every pair ({name: PairStiffness}): stiffness over
-    the mesh cycle [N/mm], contact ratios, the fit of the loaded transmission
+    the mesh cycle along the tooth normal [N/mm], the mesh stiffness c_gamma of
+    ISO 6336-1 (mean transverse stiffness k cos^2(beta_b) per mm of the loaded
+    face width, N/(mm um)), contact ratios, the fit of the loaded transmission
     error, the face-gear radii, the paper's range where the model file gives one."""
     ranges = t.paper_reference.get("stiffness_range_N_per_mm", {})
     out = {"model": t.name, "source": t.source, "pairs": {}}
@@ -151,6 +197,9 @@ def stiffness_summary(t, pairs: dict) -> dict:
             "min_N_per_mm": float(k.min()),
             "mean_N_per_mm": float(k.mean()),
             "max_N_per_mm": float(k.max()),
+            "c_gamma_N_per_mm_um": r.c_gamma / 1e9,  # [N/m^2] -> [N/(mm um)]
+            "face_width_mm": r.face_width * 1e3,
+            "base_helix_angle_deg": float(np.degrees(r.base_helix_angle)),
             "contact_ratio": r.contact_ratio,
             "profile_contact_ratio": r.profile_contact_ratio,
             "overlap_ratio": r.overlap_ratio,
@@ -178,11 +227,12 @@ def stiffness_summary(t, pairs: dict) -> dict:
 
 
 def stiffness_table(data: dict) -> str:
-    """The LTCA summary as a table; face-gear radii below it."""
+    """The LTCA summary as a table (stiffness along the tooth normal, and c_gamma,
+    ISO 6336-1's transverse mesh stiffness per mm of face); face-gear radii below it."""
     lines = [
         (
-            f"{'pair':6} {'min':>10} {'mean':>10} {'max':>10} [N/mm]  {'eps':>5} {'eps_a':>5} {'eps_b':>5}"
-            f"   {'paper range [N/mm]':>19}  mean/paper   model uses"
+            f"{'pair':6} {'min':>10} {'mean':>10} {'max':>10} [N/mm]  {'c_gamma':>7} [N/(mm um)]  {'eps':>5} "
+            f"{'eps_a':>5} {'eps_b':>5}   {'paper range [N/mm]':>19}  mean/paper   model uses"
         )
     ]
     notes = []
@@ -194,7 +244,8 @@ def stiffness_table(data: dict) -> str:
             ratio = f"{p['mean_N_per_mm'] / (0.5 * (low + high)):.2f}"
         lines.append(
             f"{name:6} {p['min_N_per_mm']:10.4g} {p['mean_N_per_mm']:10.4g} {p['max_N_per_mm']:10.4g}"
-            f"         {p['contact_ratio']:5.2f} {p['profile_contact_ratio']:5.2f} {p['overlap_ratio']:5.2f}"
+            f"         {p['c_gamma_N_per_mm_um']:7.2f}              {p['contact_ratio']:5.2f} "
+            f"{p['profile_contact_ratio']:5.2f} {p['overlap_ratio']:5.2f}"
             f"   {paper:>19}  {ratio:>10}   {p['model_uses']}"
         )
         if "face_gear_mm" in p:

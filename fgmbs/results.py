@@ -14,10 +14,13 @@ import numpy as np
 class Results:
     """`time` [s] and named series sampled at those times, SI units:
     `q`, `v` (samples x coordinates, names in info["dof_names"]),
-    `mesh_force.NAME` [N], `mesh_deflection.NAME` [m], `bearing_force.GEAR`
-    (samples x 2) [N], `spline_force.GEAR` (samples x 2) [N],
-    `spline_radius.GEAR` [m], `spline_slip.GEAR` (samples x 2, the point the
-    spline shaft bends about) [m], `slip` (all of them, the first-order
+    `mesh_force.NAME` (along the tooth normal) [N], `mesh_deflection.NAME`
+    (along the tooth normal) [m], `mesh_axial_force.NAME` (helical meshes:
+    F_bn sin(beta_b), the flank's sign) [N], `gear_thrust.GEAR` (helical gears:
+    the sum of their meshes' axial forces along the gear's axis) [N],
+    `bearing_force.GEAR` (samples x 2) [N], `spline_force.GEAR` (samples x 2)
+    [N], `spline_radius.GEAR` [m], `spline_slip.GEAR` (samples x 2, the point
+    the spline shaft bends about) [m], `slip` (all of them, the first-order
     state), `shaft_torque.NAME` [N m], `dlsc.NAME` [-]."""
 
     time: np.ndarray

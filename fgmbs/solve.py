@@ -1,18 +1,22 @@
-"""Run one simulation: choose the step, build the Exudyn system, integrate
-with Exudyn's explicit Runge-Kutta solver, watch for divergence, and collect
-the sensors into `Results`."""
+"""Run one simulation: choose the step and the run length, build the Exudyn
+system, integrate with Exudyn's explicit Runge-Kutta solver in chunks that
+continue where the last one stopped, watch for divergence, and collect the
+sensors into `Results`."""
 
 from __future__ import annotations
 
+import math
 import sys
 import time as clock
-from dataclasses import dataclass
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 
 import exudyn as exu
 import numpy as np
 
-from fgmbs.builder import build
-from fgmbs.model.transmission import Transmission
+from fgmbs.builder import ExudynModel, build
+from fgmbs.model.transmission import RunError, Transmission
 from fgmbs.physics import modal
 from fgmbs.physics.assembly import Assembly, assemble
 from fgmbs.postprocess import element_series
@@ -20,10 +24,15 @@ from fgmbs.results import Results
 
 RUNAWAY_DISPLACEMENT = 1e-3  # [m] a lateral displacement no gearbox survives: the integration has diverged
 CHECK_EVERY = 500  # steps between divergence checks and progress updates
+SHORTEST_STEP = 1e-10  # [s] below ~1e-11 s Exudyn silently skips sensor samples (measured); no gear model needs it
 
 
 class SimulationDiverged(RuntimeError):
     """The integration blew up; the message names the likely cause and a stable step."""
+
+
+class RunLengthWarning(UserWarning):
+    """The run asked for is too short for meaningful coefficients; the message says what its window covers."""
 
 
 @dataclass(frozen=True)
@@ -35,20 +44,325 @@ class RunPlan:
     duration: float  # [s]
     transient: float  # [s]
     steps: int
+    period: float  # [s] the averaging unit: the slowest excitation period
+    period_label: str
+    periods: int  # whole periods after the transient
+    floor_periods: int  # fewest periods that make the coefficients meaningful (modal.averaging_floor)
+    floor_reason: str
+    warnings: tuple[str, ...] = ()
 
 
 def plan(asm: Assembly, duration: float | None = None, step: float | None = None) -> RunPlan:
-    """Step, transient and duration: given values first, then the model
-    file's [solver], then what the linearised model implies."""
+    """Step, transient and run length: given values first, then the model
+    file's [solver], then what the linearised model implies. Without a given
+    duration the run averages max(averaging_turns, floor) whole periods of the
+    slowest excitation after the transient; a given duration that covers less
+    than the floor runs as asked, with a RunLengthWarning."""
     s = asm.transmission.solver
+    source = asm.transmission.source
+    for value, what in ((duration, "--duration"), (step, "--step")):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise RunError(f"{source}: {what} {value!r}: expected a positive time in seconds")
     choice = modal.choose_step(asm)
     h = step or s.step or choice.step
     reason = "given" if (step or s.step) else choice.reason
+    if h < SHORTEST_STEP:
+        raise RunError(
+            f"{source}: the step {h:.3g} s ({reason}; highest natural frequency {choice.highest_frequency:.3g} Hz, "
+            f"fastest mesh {max(k.mesh_frequency for k in asm.kin.meshes.values()):.3g} Hz) is below the "
+            f"{SHORTEST_STEP:g} s Exudyn records reliably: a mass or inertia is far too small or a speed far "
+            "too high; check the model's plausibility warnings"
+        )
     transient = s.transient if s.transient is not None else modal.transient_bound(asm)
-    slowest = modal.excitation_periods(asm)[0][0]
-    total = duration or s.duration or transient + s.averaging_turns * slowest
+    floor = modal.averaging_floor(asm)
+    asked = duration or s.duration
+    notes = []
+    if asked is None:
+        periods = max(s.averaging_turns, floor.periods)
+        total = transient + periods * floor.period
+    else:
+        total = asked
+        if transient > total / 2:
+            notes.append(
+                f"the run of {total:.4g} s leaves no room for the transient of {transient:.4g} s; its first half "
+                f"({total / 2:.4g} s) is taken as the transient instead"
+            )
+            transient = total / 2
+        periods = int(np.floor((total - transient) / floor.period + 1e-9))
+        if periods < floor.periods:
+            covers = f"{periods} × {floor.period:.4g} s ({floor.label})"
+            if periods == 0:  # the window falls back to whole periods of the slowest excitation that fits
+                fits = [(p, label) for p, label in modal.excitation_periods(asm) if p <= total - transient + 1e-12]
+                covers = f"no whole {floor.label} ({floor.period:.4g} s) but " + (
+                    f"{int((total - transient) / fits[0][0] + 1e-9)} × {fits[0][0]:.4g} s ({fits[0][1]})"
+                    if fits
+                    else "nothing"
+                )
+            notes.append(
+                f"the run of {total:.4g} s averages {covers} after a {transient:.4g} s transient: fewer than the "
+                f"{floor.periods} periods of {floor.label} that make the coefficients meaningful ({floor.reason}); "
+                f"give a duration of at least {transient + floor.periods * floor.period:.4g} s or none"
+            )
     steps = int(np.ceil(total / h - 1e-6))  # never end short of the last averaging period
-    return RunPlan(h, reason, choice.stable_step, choice.highest_frequency, total, min(transient, total / 2), steps)
+    for note in notes:
+        warnings.warn(f"{source}: {note}", RunLengthWarning, stacklevel=2)
+    return RunPlan(
+        h,
+        reason,
+        choice.stable_step,
+        choice.highest_frequency,
+        total,
+        transient,
+        steps,
+        floor.period,
+        floor.label,
+        periods,
+        floor.periods,
+        floor.reason,
+        tuple(notes),
+    )
+
+
+class Simulation:
+    """A transmission built once as an Exudyn system, integrated chunk by chunk:
+    `advance(end)` continues from where the last chunk stopped (same steps,
+    same time grid), `results()` collects everything so far. `customize(model)`
+    may add Exudyn bodies, connectors and sensors to the built system (an
+    `ExudynModel`: `.mbs`, `.node[name]`); the step then also respects the
+    added coordinates, and every added sensor reaches `Results` as
+    `sensor.NAME`."""
+
+    def __init__(
+        self,
+        t: Transmission,
+        duration: float | None = None,
+        step: float | None = None,
+        progress: bool = True,
+        solver: str = "RK44",
+        initial: tuple[np.ndarray, np.ndarray] | None = None,
+        customize: Callable[[ExudynModel], None] | None = None,
+    ):
+        self.transmission = t
+        self.asm = assemble(t)
+        self.plan = plan(self.asm, duration, step)
+        q0, v0 = initial if initial is not None else (self.asm.static_state(), np.zeros(self.asm.n))
+        self._lateral = np.array([j for g in t.gears for j in (self.asm.start[g], self.asm.start[g] + 1)])
+        self._refuse_runaway_start(q0)
+        self.model = build(self.asm, q0, v0, self.asm.initial_slip(q0))
+        self.extra_sensors: dict[str, int] = {}
+        if customize is not None:
+            self._customize(customize)
+        self.solver = solver
+        self.steps_done = 0
+        self.wall = 0.0
+        self._chunks: list[tuple] = []
+        self._failure: dict = {}
+        self._bar = _progress_bar(self.plan.steps * self.plan.step, t.name) if progress else None
+        self._counter = 0
+        self._check_every = max(1, min(CHECK_EVERY, self.plan.steps // 50))
+        self.model.mbs.SetPreStepUserFunction(self._monitor)
+
+    def _refuse_runaway_start(self, q0: np.ndarray) -> None:
+        """A start already past RUNAWAY_DISPLACEMENT would only be reported as a divergence with a wrong cause."""
+        if not len(self._lateral):
+            return
+        worst = int(self._lateral[np.argmax(np.abs(q0[self._lateral]))])
+        if abs(q0[worst]) > RUNAWAY_DISPLACEMENT:
+            raise RunError(
+                f"{self.transmission.source}: the start state under load already moves {self.asm.dof_names[worst]} "
+                f"by {abs(q0[worst]) * 1e3:.3g} mm, more than the {RUNAWAY_DISPLACEMENT * 1e3:g} mm no gearbox "
+                "survives: its support is too soft, a clearance or error too large, or the load too high"
+            )
+
+    @property
+    def time(self) -> float:
+        """Simulated time so far [s]."""
+        return self.steps_done * self.plan.step
+
+    def _customize(self, customize) -> None:
+        mbs = self.model.mbs
+        before_sensors, before_coordinates = mbs.systemData.NumberOfSensors(), mbs.systemData.ODE2Size()
+        customize(self.model)
+        mbs.Assemble()
+        for i in range(before_sensors, mbs.systemData.NumberOfSensors()):
+            mbs.SetSensorParameter(i, "storeInternal", True)  # collected into Results, never written to a file
+            self.extra_sensors[mbs.GetSensor(i)["name"] or f"sensor{i}"] = i
+        if mbs.systemData.ODE2Size() > before_coordinates:
+            self._respect_added_coordinates()
+
+    def _respect_added_coordinates(self) -> None:
+        """The step from the linearised Exudyn system with the added bodies
+        (fgmbs's own modal analysis does not know them): the smaller of the two."""
+        m, k, d = self.model.mbs.ComputeLinearizedSystem(exu.SimulationSettings())
+        keep = self._mechanical_coordinates(len(m))
+        m, k, d = (a[np.ix_(keep, keep)] for a in (m, k, d))
+        n = len(keep)
+        inv_m = np.linalg.inv(m)
+        lam = np.abs(np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-inv_m @ k, -inv_m @ d]]))).max()
+        stable = modal.STEP_SAFETY * modal.RK4_STABILITY / lam
+        p = self.plan
+        if stable < p.step and p.step_reason != "given":
+            self.plan = replace(
+                p,
+                step=stable,
+                step_reason=f"RK4 stability of the fastest mode with the added bodies (|lambda| = {lam:.3g} 1/s)",
+                stable_step=stable,
+                highest_frequency=max(p.highest_frequency, lam / (2 * np.pi)),
+                steps=int(np.ceil(p.duration / stable - 1e-6)),
+            )
+
+    def _mechanical_coordinates(self, size: int) -> list[int]:
+        """Exudyn ODE2 indices without the spline slips, which are first-order
+        states carried as point-mass velocities (no stiffness of their own)."""
+        slip = set()
+        for node in self.model.slip_nodes.values():
+            slip.update(self.model.mbs.GetNodeODE2Index(node) + j for j in range(2))
+        return [i for i in range(size) if i not in slip]
+
+    def _monitor(self, mbs_, time_now) -> bool:
+        self._counter += 1
+        if self._counter % self._check_every:
+            return True
+        q = mbs_.systemData.GetODE2Coordinates()
+        if not np.all(np.isfinite(q)):
+            self._failure.update(time=time_now, what="a coordinate became NaN or infinite")
+            return False
+        worst = np.abs(q[self._lateral]).max()
+        if worst > RUNAWAY_DISPLACEMENT:
+            self._failure.update(time=time_now, what=f"a lateral displacement reached {worst * 1e3:.2f} mm")
+            return False
+        if self._bar is not None:
+            self._bar.update(min(time_now, self._bar.total) - self._bar.n)
+        return True
+
+    def advance(self, end: float) -> None:
+        """Integrate on to time `end` [s] (rounded up to whole steps)."""
+        p = self.plan
+        target = int(np.ceil(end / p.step - 1e-6))
+        if target <= self.steps_done:
+            return
+        if self._bar is not None and target * p.step > self._bar.total:
+            self._bar.total = target * p.step
+            self._bar.refresh()
+        mbs = self.model.mbs
+        if self.steps_done:  # continue from the state the last chunk ended in
+            state = mbs.systemData.GetSystemState(exu.ConfigurationType.Current)
+            mbs.systemData.SetSystemState(state, exu.ConfigurationType.Initial)
+        settings = exu.SimulationSettings()
+        settings.timeIntegration.numberOfSteps = target - self.steps_done
+        settings.timeIntegration.startTime = self.steps_done * p.step
+        settings.timeIntegration.endTime = target * p.step
+        settings.timeIntegration.verboseMode = 0
+        settings.timeIntegration.explicit.computeEndOfStepAccelerations = False  # saves a fifth RHS call per step
+        settings.solution.file.write = False
+        settings.timeIntegration.automaticStepSize = False
+        settings.solution.sensors.writePeriod = p.step * self.transmission.solver.record_every * (1 - 1e-9)
+        settings.show.computationTime = False
+        settings.show.statistics = False
+        started = clock.perf_counter()
+        # Exudyn warns on every run that the mesh elements allocate their result vectors each step; that cost is
+        # measured in scripts/bench.py, the warning would only hide our own output
+        exu.config.printToConsole = False
+        try:
+            mbs.SolveDynamic(settings, solverType=getattr(exu.DynamicSolverType, self.solver))
+        except RuntimeError as exc:  # Exudyn reports a failed step as a generic RuntimeError
+            self._failure.setdefault("time", float("nan"))
+            self._failure.setdefault("what", f"Exudyn stopped: {exc}")
+        finally:
+            exu.config.printToConsole = True
+        self.wall += clock.perf_counter() - started
+        chunk = self._collect(first=not self._chunks, steps=target - self.steps_done)
+        self.steps_done = target
+        self._chunks.append(chunk)
+        self._check(chunk)
+        if self._bar is not None:
+            self._bar.update(self.time - self._bar.n)
+
+    def _check(self, chunk) -> None:
+        time, q = chunk[0], chunk[1]
+        bad = ~np.all(np.isfinite(q), axis=1) | (
+            np.abs(q[:, self._lateral]).max(axis=1, initial=0.0) > RUNAWAY_DISPLACEMENT
+        )
+        if bad.any() and not self._failure:  # blew up between two checks
+            self._failure.update(time=float(time[np.argmax(bad)]), what="a coordinate became NaN or ran away")
+        if self._failure:
+            self.close()
+            p = self.plan
+            raise SimulationDiverged(
+                f"{self.transmission.source}: the integration diverged at t = {self._failure['time']:.4g} s "
+                f"({self._failure['what']}). The step {p.step:.3g} s is likely above the stability limit of this "
+                f"model or the model is non-physical; the linearised model is stable below about "
+                f"{p.stable_step / modal.STEP_SAFETY:.3g} s: try --step {p.stable_step / 2:.3g}. "
+                "No results were written."
+            )
+
+    def _collect(self, first: bool, steps: int) -> tuple:
+        """This chunk's sensor data: time [s], coordinates and velocities in
+        Assembly order, the slip of every spline [m], the added sensors. Each
+        chunk's first sample repeats the last one of the chunk before."""
+        mbs, asm = self.model.mbs, self.asm
+        skip = 0 if first else 1
+        time = q = v = None
+        for body, sensor in self.model.coordinate_sensors.items():
+            data = mbs.GetSensorStoredData(sensor)[skip:]
+            vel = mbs.GetSensorStoredData(self.model.velocity_sensors[body])[skip:]
+            if time is None:
+                time = data[:, 0]
+                q = np.zeros((len(time), asm.n))
+                v = np.zeros((len(time), asm.n))
+            i = asm.start[body]
+            width = data.shape[1] - 1
+            q[:, i : i + width] = data[:, 1:]
+            v[:, i : i + width] = vel[:, 1:]
+        slip = np.zeros((len(time), asm.slip_size))
+        for k, gear in enumerate(asm.spline_params):
+            slip[:, 2 * k : 2 * k + 2] = mbs.GetSensorStoredData(self.model.slip_sensors[gear])[skip:, 1:3]
+        extra = {name: mbs.GetSensorStoredData(i)[skip:, 1:] for name, i in self.extra_sensors.items()}
+        record = self.transmission.solver.record_every
+        expected = steps // record + (1 - skip)
+        if len(time) < expected - 1 and not self._failure:  # Exudyn skipped samples (a step near its resolution)
+            raise RunError(
+                f"{self.transmission.source}: Exudyn recorded {len(time)} of {expected} samples at the step "
+                f"{self.plan.step:.3g} s; give a longer step (--step)"
+            )
+        return time, q, v, slip, extra
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+
+    def results(self) -> Results:
+        """Everything simulated so far."""
+        time, q, v, slip = (np.concatenate([c[i] for c in self._chunks]) for i in range(4))
+        extra = {
+            f"sensor.{name}": np.concatenate([c[4][name] for c in self._chunks]).squeeze()
+            for name in self.extra_sensors
+        }
+        asm, p, t = self.asm, self.plan, self.transmission
+        series = {"q": q, "v": v, "slip": slip, **element_series(asm, time, q, v, slip), **extra}
+        info = {
+            "model": t.name,
+            "source": t.source,
+            "content_hash": t.content_hash,
+            "solver": self.solver,
+            "duration_s": self.time,
+            "step_s": p.step,
+            "step_reason": p.step_reason,
+            "stable_step_s": p.stable_step,
+            "highest_natural_frequency_Hz": p.highest_frequency,
+            "steps": self.steps_done,
+            "wall_s": self.wall,
+            "transient_s": p.transient,
+            "averaging_floor_periods": p.floor_periods,
+            "averaging_floor_reason": p.floor_reason,
+            "warnings": list(p.warnings),
+            "dof_names": asm.dof_names,
+            "nominal_force_N": asm.kin.nominal_force,
+            "steps_per_s": self.steps_done / self.wall if self.wall > 0 else float("nan"),
+            "realtime_factor": self.time / self.wall if self.wall > 0 else float("nan"),
+        }
+        return Results(time, series, info)
 
 
 def simulate(
@@ -58,125 +372,22 @@ def simulate(
     progress: bool = True,
     solver: str = "RK44",
     initial: tuple[np.ndarray, np.ndarray] | None = None,
+    customize: Callable[[ExudynModel], None] | None = None,
 ) -> Results:
-    """Simulate a transmission, from `initial` = (coordinates, velocities) in
-    Assembly order or, by default, from its static state under load at rest."""
-    asm = assemble(t)
-    run = plan(asm, duration, step)
-    q0, v0 = initial if initial is not None else (asm.static_state(), np.zeros(asm.n))
-    model = build(asm, q0, v0, asm.initial_slip(q0))
-    mbs = model.mbs
-    lateral = np.array([j for g in t.gears for j in (asm.start[g], asm.start[g] + 1)])
-    record = t.solver.record_every
-
-    settings = exu.SimulationSettings()
-    settings.timeIntegration.numberOfSteps = run.steps
-    settings.timeIntegration.endTime = run.steps * run.step
-    settings.timeIntegration.verboseMode = 0
-    settings.timeIntegration.explicit.computeEndOfStepAccelerations = False  # saves a fifth RHS call per step
-    settings.solution.file.write = False
-    settings.timeIntegration.automaticStepSize = False
-    settings.solution.sensors.writePeriod = run.step * record * (1 - 1e-9)
-    settings.show.computationTime = False
-    settings.show.statistics = False
-
-    bar = _progress_bar(run.duration, t.name) if progress else None
-    failure = {}
-    counter = [0]
-    check_every = max(1, min(CHECK_EVERY, run.steps // 50))
-
-    def monitor(mbs_, time_now):
-        counter[0] += 1
-        if counter[0] % check_every:
-            return True
-        q = mbs_.systemData.GetODE2Coordinates()
-        if not np.all(np.isfinite(q)):
-            failure.update(time=time_now, what="a coordinate became NaN or infinite")
-            return False
-        worst = np.abs(q[lateral]).max()
-        if worst > RUNAWAY_DISPLACEMENT:
-            failure.update(time=time_now, what=f"a lateral displacement reached {worst * 1e3:.2f} mm")
-            return False
-        if bar is not None:
-            bar.update(time_now - bar.n)
-        return True
-
-    mbs.SetPreStepUserFunction(monitor)
-    started = clock.perf_counter()
-    # Exudyn warns on every run that the mesh elements allocate their result vectors each step; that cost is
-    # measured in scripts/bench.py, the warning would only hide our own output
-    exu.config.printToConsole = False
-    try:
-        mbs.SolveDynamic(settings, solverType=getattr(exu.DynamicSolverType, solver))
-    except RuntimeError as exc:  # Exudyn reports a failed step as a generic RuntimeError
-        failure.setdefault("time", float("nan"))
-        failure.setdefault("what", f"Exudyn stopped: {exc}")
-    finally:
-        exu.config.printToConsole = True
-    wall = clock.perf_counter() - started
-    if bar is not None:
-        bar.close()
-    time, q, v, slip = _collect(model, asm)
-    bad = ~np.all(np.isfinite(q), axis=1) | (np.abs(q[:, lateral]).max(axis=1, initial=0.0) > RUNAWAY_DISPLACEMENT)
-    if bad.any() and not failure:  # blew up between two checks
-        failure.update(time=float(time[np.argmax(bad)]), what="a coordinate became NaN or ran away")
-    if failure:
-        raise SimulationDiverged(
-            f"{t.source}: the integration diverged at t = {failure['time']:.4g} s ({failure['what']}). "
-            f"The step {run.step:.3g} s is likely above the stability limit of this model or the model is "
-            f"non-physical; the linearised model is stable below about {run.stable_step / modal.STEP_SAFETY:.3g} s: "
-            f"try --step {run.stable_step / 2:.3g}. No results were written."
-        )
-    series = {"q": q, "v": v, "slip": slip, **element_series(asm, time, q, v, slip)}
-    info = {
-        "model": t.name,
-        "source": t.source,
-        "content_hash": t.content_hash,
-        "solver": solver,
-        "duration_s": run.steps * run.step,
-        "step_s": run.step,
-        "step_reason": run.step_reason,
-        "stable_step_s": run.stable_step,
-        "highest_natural_frequency_Hz": run.highest_frequency,
-        "steps": run.steps,
-        "wall_s": wall,
-        "transient_s": run.transient,
-        "dof_names": asm.dof_names,
-        "nominal_force_N": asm.kin.nominal_force,
-        "steps_per_s": run.steps / wall,
-        "realtime_factor": run.steps * run.step / wall,
-    }
-    return Results(time, series, info)
+    """Simulate a transmission for its planned run (`plan`), from `initial` =
+    (coordinates, velocities) in Assembly order or, by default, from its
+    static state under load at rest; `customize` as in `Simulation`."""
+    sim = Simulation(t, duration, step, progress, solver, initial, customize)
+    sim.advance(sim.plan.steps * sim.plan.step)
+    sim.close()
+    return sim.results()
 
 
-def _collect(model, asm: Assembly) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Sensor data -> time [s], coordinates and velocities in Assembly order,
-    and the slip of every spline [m]."""
-    mbs = model.mbs
-    time = None
-    q = v = None
-    for body, sensor in model.coordinate_sensors.items():
-        data = mbs.GetSensorStoredData(sensor)
-        vel = mbs.GetSensorStoredData(model.velocity_sensors[body])
-        if time is None:
-            time = data[:, 0]
-            q = np.zeros((len(time), asm.n))
-            v = np.zeros((len(time), asm.n))
-        i = asm.start[body]
-        width = data.shape[1] - 1
-        q[:, i : i + width] = data[:, 1:]
-        v[:, i : i + width] = vel[:, 1:]
-    slip = np.zeros((len(time), asm.slip_size))
-    for k, gear in enumerate(asm.spline_params):
-        slip[:, 2 * k : 2 * k + 2] = mbs.GetSensorStoredData(model.slip_sensors[gear])[:, 1:3]
-    return time, q, v, slip
-
-
-def _progress_bar(duration: float, name: str):
+def _progress_bar(total: float, name: str):
     from tqdm import tqdm
 
     return tqdm(
-        total=duration,
+        total=total,
         desc=f"simulating {name}",
         unit="s sim",
         file=sys.stderr,

@@ -13,7 +13,7 @@ import hashlib
 import json
 import math
 import tomllib
-from collections.abc import Callable
+import warnings
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -23,11 +23,13 @@ import numpy as np
 from fgmbs import units
 from fgmbs.model.transmission import (
     AXES,
+    STEEL_DENSITY,
     Bearing,
     Gear,
     LoadSharingGroup,
     Mesh,
     ModelError,
+    ModelWarning,
     Operating,
     Rotor,
     Shaft,
@@ -41,149 +43,376 @@ from fgmbs.physics.stiffness_curve import rectangular_curve
 
 GEAR_KINDS = ("spur", "helical", "face")
 STIFFNESS_KINDS = ("ltca", "table", "constant", "rectangular")
+KNOB_MODES = ("set", "scale")
 LIST_TABLES = ("gear", "rotor", "mesh", "bearing", "spline", "shaft", "load_sharing")
 CENTRE_TOLERANCE = 0.01 * units.MM  # [m] allowed mismatch of a centre distance and the pitch radii
+# plausibility warnings: a value this far from its reference is more likely a slip (a unit, a decimal point) than
+# meant; a unit slip of mass or inertia is a factor of 1000 or more, a real gear body (hub, web, shaft) well inside 10
+PLAUSIBLE_FACTOR = 10.0  # a gear's mass and inertia against a solid body of its size, either way
+MAX_STATIC_DEFLECTION = 50.0 * units.UM  # [m] nominal mesh force over mean mesh stiffness; loaded teeth: 5-30 um
+
+
+@dataclass(frozen=True)
+class Range:
+    """The physical range of a number in the file's unit (of each number of a list)."""
+
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False  # the range excludes `low`
+    high_open: bool = False
+
+    def __call__(self, v) -> bool:
+        return all(
+            (self.low is None or x > self.low or (x == self.low and not self.low_open))
+            and (self.high is None or x < self.high or (x == self.high and not self.high_open))
+            for x in (v if isinstance(v, list) else [v])
+        )
+
+
+@dataclass(frozen=True)
+class OneOf:
+    """A text from a fixed list."""
+
+    values: tuple[str, ...]
+
+    def __call__(self, v) -> bool:
+        return v in self.values
+
+
+@dataclass(frozen=True)
+class AxisPair:
+    """Two different world axes."""
+
+    def __call__(self, v) -> bool:
+        return len(v) == 2 and all(a in AXES for a in v) and v[0] != v[1]
+
+
+POSITIVE = Range(0.0, low_open=True)
+NONNEG = Range(0.0)
+OPTIONAL = object()  # default for an optional key without a value
 
 
 @dataclass(frozen=True)
 class Key:
     """One model-file key: its type, its factor to SI, its default (None:
-    required) and a check of the physical range."""
+    required; OPTIONAL: absent means what `doc` says), its physical range in
+    the file's unit, and a one-line description for the key reference
+    (fgmbs.model.schema_docs)."""
 
-    kind: str  # "float", "int", "str", "vec2", "vec3", "strs", "table"
+    kind: str  # "float", "int", "str", "vec2", "vec3", "floats", "strs", "strss", "mate", "table"
     factor: float = 1.0
     default: Any = None
-    check: Callable[[Any], bool] | None = None
+    check: Range | OneOf | AxisPair | None = None
     expect: str = ""
+    doc: str = ""
+    word: str | None = None  # a text accepted instead of a number, resolved by the loader ("solid")
 
-
-def positive(v):
-    return v > 0
-
-
-def nonneg(v):
-    return v >= 0
-
-
-def all_positive(v):
-    return all(x > 0 for x in v)
-
-
-def all_nonneg(v):
-    return all(x >= 0 for x in v)
-
-
-OPTIONAL = object()  # default for an optional key without a value
 
 SCHEMA: dict[str, dict[str, Key]] = {
     "meta": {
-        "name": Key("str"),
-        "source": Key("str"),
-        "doi": Key("str", default=""),
-        "date": Key("str", default=""),
-        "decisions": Key("strs", default=[]),
+        "name": Key("str", doc="name of the model, used in reports and output files"),
+        "source": Key("str", doc="where the data come from (publication, drawing, synthetic)"),
+        "doi": Key("str", default="", doc="DOI of the source"),
+        "date": Key("str", default="", doc="date of the model file, ISO 8601"),
+        "decisions": Key("strs", default=[], doc="every decision taken about the source, each with its reason"),
     },
     "operating": {
-        "input_body": Key("str"),
-        "output_body": Key("str"),
-        "input_power_W": Key("float", 1.0, check=nonneg, expect="a power >= 0"),
-        "input_speed_rpm": Key("float", units.RPM, check=positive, expect="a positive speed"),
+        "input_body": Key("str", doc="body where the power enters, a [[gear]] or [[rotor]] name"),
+        "output_body": Key(
+            "str", doc="body where the power leaves (not the input body); its torque balances through the ratios"
+        ),
+        "input_power_W": Key(
+            "float",
+            1.0,
+            check=NONNEG,
+            expect="a power >= 0",
+            doc="input power; 0 runs unloaded, which an LTCA stiffness (computed at the nominal load) refuses",
+        ),
+        "input_speed_rpm": Key("float", units.RPM, check=POSITIVE, expect="a positive speed", doc="input speed"),
     },
     "solver": {
-        "duration_s": Key("float", 1.0, OPTIONAL, positive, "a positive time"),
-        "step_s": Key("float", 1.0, OPTIONAL, positive, "a positive time step"),
-        "transient_s": Key("float", 1.0, OPTIONAL, nonneg, "a time >= 0"),
-        "averaging_turns": Key("int", 1, 2, positive, "a whole number >= 1"),
-        "record_every": Key("int", 1, 1, positive, "a whole number >= 1"),
+        "duration_s": Key(
+            "float", 1.0, OPTIONAL, POSITIVE, "a positive time", "simulated time; absent: transient + averaging"
+        ),
+        "step_s": Key(
+            "float", 1.0, OPTIONAL, POSITIVE, "a positive time step", "time step; absent: from the linearised model"
+        ),
+        "transient_s": Key(
+            "float", 1.0, OPTIONAL, NONNEG, "a time >= 0", "time before averaging; absent: from the modal decay rates"
+        ),
+        "averaging_turns": Key(
+            "int", 1, 2, POSITIVE, "a whole number >= 1", "whole periods of the slowest excitation averaged"
+        ),
+        "record_every": Key("int", 1, 1, POSITIVE, "a whole number >= 1", "record every n-th step"),
     },
     "gear": {
-        "name": Key("str"),
-        "kind": Key("str", check=lambda v: v in GEAR_KINDS, expect=f"one of {', '.join(GEAR_KINDS)}"),
-        "teeth": Key("int", 1, check=positive, expect="a positive tooth count"),
-        "module_mm": Key("float", units.MM, check=positive, expect="a positive module"),
-        "face_width_mm": Key("float", units.MM, check=positive, expect="a positive face width"),
-        "pressure_angle_deg": Key(
-            "float", units.DEG, check=lambda v: 0 < v < 45 * units.DEG, expect="between 0 and 45 degrees"
+        "name": Key("str", doc="body name, unique among gears and rotors"),
+        "kind": Key(
+            "str",
+            check=OneOf(GEAR_KINDS),
+            expect=f"one of {', '.join(GEAR_KINDS)}",
+            doc="a face gear meshes a spur pinion whose axis crosses its own at right angles",
         ),
-        "helix_angle_deg": Key("float", units.DEG, 0.0, lambda v: 0 <= v < 45 * units.DEG, "between 0 and 45 degrees"),
-        "mass_kg": Key("float", 1.0, check=positive, expect="a positive mass"),
-        "inertia_kg_m2": Key("float", 1.0, check=positive, expect="a positive moment of inertia"),
-        "centre_mm": Key("vec3", units.MM),
-        "axis": Key("str", check=lambda v: v in AXES, expect="one of x, y, z"),
+        "teeth": Key("int", 1, check=POSITIVE, expect="a positive tooth count", doc="number of teeth"),
+        "module_mm": Key("float", units.MM, check=POSITIVE, expect="a positive module", doc="normal module"),
+        "face_width_mm": Key(
+            "float",
+            units.MM,
+            check=POSITIVE,
+            expect="a positive face width",
+            doc="face width (a face gear: radial, from the inner to the outer radius)",
+        ),
+        "pressure_angle_deg": Key(
+            "float",
+            units.DEG,
+            check=Range(0.0, 45.0, low_open=True, high_open=True),
+            expect="between 0 and 45 degrees",
+            doc="normal pressure angle",
+        ),
+        "helix_angle_deg": Key(
+            "float",
+            units.DEG,
+            0.0,
+            Range(0.0, 45.0, high_open=True),
+            "between 0 and 45 degrees",
+            "helix angle; 0 for spur and face gears",
+        ),
+        "helix_hand": Key(
+            "str",
+            1.0,
+            OPTIONAL,
+            OneOf(("left", "right")),
+            'one of "left", "right"',
+            "hand of a helical gear (required there, absent on spur and face gears); opposite on an external pair",
+        ),
+        "mass_kg": Key(
+            "float",
+            1.0,
+            check=POSITIVE,
+            expect="a positive mass",
+            doc='mass, or "solid": of a solid body of the gear\'s size (fgmbs.physics.gear_body)',
+            word="solid",
+        ),
+        "inertia_kg_m2": Key(
+            "float",
+            1.0,
+            check=POSITIVE,
+            expect="a positive moment of inertia",
+            doc='polar moment of inertia about the gear axis, or "solid" as for mass_kg',
+            word="solid",
+        ),
+        "centre_mm": Key(
+            "vec3",
+            units.MM,
+            OPTIONAL,
+            doc="world position of the gear centre (a face gear: on its axis, in its pitch plane); or give mates",
+        ),
+        "mates": Key(
+            "mate",
+            units.DEG,
+            OPTIONAL,
+            doc='["GEAR", angle_deg] instead of centre_mm: the centre at the external centre distance from the '
+            "cylindrical gear GEAR (a [[mesh]] joins them), in its axial position, at angle_deg from its first "
+            "lateral axis towards its second",
+        ),
+        "axis": Key("str", check=OneOf(tuple(AXES)), expect="one of x, y, z", doc="world axis of rotation"),
         "lateral_dofs": Key(
             "strs",
-            check=lambda v: len(v) == 2 and all(a in AXES for a in v) and v[0] != v[1],
+            check=AxisPair(),
             expect='two different world axes, e.g. ["x", "y"]',
+            doc="world axes of the two lateral coordinates (a cylindrical gear: across its axis)",
         ),
-        "eccentricity_um": Key("float", units.UM, 0.0, nonneg, "an error amplitude >= 0"),
-        # angle of the eccentricity at t = 0 from e1 of the gear's frame (its first lateral axis, or the second where
-        # the first is its axis), counted in its sense of rotation (fgmbs.physics.errors)
-        "eccentricity_phase_deg": Key("float", units.DEG, 0.0),
-        "installation_um": Key("float", units.UM, 0.0, nonneg, "an error amplitude >= 0"),
-        "installation_phase_deg": Key("float", units.DEG, 0.0),
-        "youngs_modulus_GPa": Key("float", units.GPA, 206.0 * units.GPA, positive, "a positive Young's modulus"),
-        "poisson_ratio": Key("float", 1.0, 0.3, lambda v: 0 <= v < 0.5, "a Poisson ratio between 0 and 0.5"),
-        "inner_radius_mm": Key("float", units.MM, OPTIONAL, positive, "a positive radius"),
+        "eccentricity_um": Key(
+            "float", units.UM, 0.0, NONNEG, "an error amplitude >= 0", "eccentricity error, turns with the gear"
+        ),
+        "eccentricity_phase_deg": Key(
+            "float",
+            units.DEG,
+            0.0,
+            doc="angle of the eccentricity at t = 0 from e1 (the first lateral axis, or the second where the first "
+            "is the gear axis), counted in the gear's sense of rotation (fgmbs.physics.errors)",
+        ),
+        "installation_um": Key(
+            "float", units.UM, 0.0, NONNEG, "an error amplitude >= 0", "installation error, fixed in space"
+        ),
+        "installation_phase_deg": Key(
+            "float",
+            units.DEG,
+            0.0,
+            doc="direction of the installation error in the lateral coordinates, from the first towards the second",
+        ),
+        "youngs_modulus_GPa": Key(
+            "float", units.GPA, 206.0 * units.GPA, POSITIVE, "a positive Young's modulus", "of the teeth, for LTCA"
+        ),
+        "poisson_ratio": Key(
+            "float",
+            1.0,
+            0.3,
+            Range(0.0, 0.5, high_open=True),
+            "a Poisson ratio between 0 and 0.5",
+            "of the teeth, for LTCA",
+        ),
+        "inner_radius_mm": Key(
+            "float",
+            units.MM,
+            OPTIONAL,
+            POSITIVE,
+            "a positive radius",
+            "face gear: inner radius of the face width; absent: centred on the pinion, inside Litvin's limits",
+        ),
+        "bore_diameter_mm": Key(
+            "float",
+            units.MM,
+            OPTIONAL,
+            POSITIVE,
+            "a positive diameter",
+            'bore of the gear body, for "solid" and the plausibility of mass and inertia; absent: none (a face '
+            "gear: its inner radius)",
+        ),
+        "density_kg_per_m3": Key(
+            "float",
+            1.0,
+            STEEL_DENSITY,
+            POSITIVE,
+            "a positive density",
+            'of the gear body, for "solid" and the plausibility of mass and inertia',
+        ),
     },
     "rotor": {
-        "name": Key("str"),
-        "inertia_kg_m2": Key("float", 1.0, check=positive, expect="a positive moment of inertia"),
+        "name": Key("str", doc="body name, unique among gears and rotors"),
+        "inertia_kg_m2": Key(
+            "float", 1.0, check=POSITIVE, expect="a positive moment of inertia", doc="torsional inertia"
+        ),
     },
     "mesh": {
-        "name": Key("str"),
-        "driver": Key("str"),
-        "driven": Key("str"),
-        "backlash_um": Key("float", units.UM, check=nonneg, expect="a half backlash >= 0"),
-        "damping_N_s_per_m": Key("float", 1.0, check=nonneg, expect="a damping >= 0"),
-        "stiffness": Key("table"),
-        "stiffness_phase_cycles": Key("float", 1.0, OPTIONAL),  # absent: derived from the layout (mesh_phasing)
+        "name": Key("str", doc="unique mesh name"),
+        "driver": Key("str", doc="gear upstream in the power flow"),
+        "driven": Key("str", doc="the other gear (a mesh joins two different gears)"),
+        "backlash_um": Key(
+            "float", units.UM, check=NONNEG, expect="a half backlash >= 0", doc="half backlash along the tooth normal"
+        ),
+        "damping_N_s_per_m": Key(
+            "float", 1.0, check=NONNEG, expect="a damping >= 0", doc="acts only while the teeth touch"
+        ),
+        "stiffness": Key("table", doc="stiffness over one mesh cycle, the table [mesh.stiffness]"),
+        "stiffness_phase_cycles": Key(
+            "float", 1.0, OPTIONAL, doc="phase of the stiffness curve; absent: from the layout (mesh_phasing)"
+        ),
     },
     "stiffness": {
         "kind": Key(
             "str",
-            check=lambda v: v in STIFFNESS_KINDS,
+            check=OneOf(STIFFNESS_KINDS),
             expect=f"one of {', '.join(STIFFNESS_KINDS)}",
+            doc="ltca: from the gears at the nominal load; table, constant or rectangular: from the keys below",
         ),
-        "value_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
-        "min_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
-        "max_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
-        "mean_N_per_mm": Key("float", units.N_PER_MM, OPTIONAL, positive, "a positive stiffness"),
-        "edge_fraction": Key("float", 1.0, 0.05, lambda v: 0 < v < 0.5, "a fraction of the cycle between 0 and 0.5"),
-        "samples": Key("int", 1, 64, lambda v: v >= 4, "at least 4 samples"),
-        "slices": Key("int", 1, 20, lambda v: v >= 2, "at least 2 slices across the face width"),
-        "tip_relief_um": Key("float", units.UM, 0.0, nonneg, "a tip relief >= 0"),
-        "tip_relief_length_mm": Key("float", units.MM, 0.0, nonneg, "a relief length >= 0"),
-        "values_N_per_mm": Key("floats", units.N_PER_MM, OPTIONAL, all_positive, "a list of positive stiffnesses"),
-        "source": Key("str", default=""),
+        "value_N_per_mm": Key(
+            "float", units.N_PER_MM, OPTIONAL, POSITIVE, "a positive stiffness", 'the stiffness of kind "constant"'
+        ),
+        "min_N_per_mm": Key(
+            "float", units.N_PER_MM, OPTIONAL, POSITIVE, "a positive stiffness", 'kind "rectangular": single contact'
+        ),
+        "max_N_per_mm": Key(
+            "float", units.N_PER_MM, OPTIONAL, POSITIVE, "a positive stiffness", 'kind "rectangular": double contact'
+        ),
+        "mean_N_per_mm": Key(
+            "float", units.N_PER_MM, OPTIONAL, POSITIVE, "a positive stiffness", 'kind "rectangular": cycle mean'
+        ),
+        "edge_fraction": Key(
+            "float",
+            1.0,
+            0.05,
+            Range(0.0, 0.5, low_open=True, high_open=True),
+            "a fraction of the cycle between 0 and 0.5",
+            'kind "rectangular": share of the cycle each switch of contact ramps over',
+        ),
+        "samples": Key(
+            "int", 1, 64, Range(4), "at least 4 samples", 'positions per cycle of kinds "ltca" and "rectangular"'
+        ),
+        "slices": Key(
+            "int", 1, 20, Range(2), "at least 2 slices across the face width", "LTCA: slices across the face"
+        ),
+        "tip_relief_um": Key("float", units.UM, 0.0, NONNEG, "a tip relief >= 0", "LTCA: linear tip relief"),
+        "tip_relief_length_mm": Key(
+            "float", units.MM, 0.0, NONNEG, "a relief length >= 0", "LTCA: tip relief length along the line of action"
+        ),
+        "values_N_per_mm": Key(
+            "floats",
+            units.N_PER_MM,
+            OPTIONAL,
+            POSITIVE,
+            "a list of positive stiffnesses",
+            'kind "table": equally spaced over one cycle, from where a driver flank passes the pitch point',
+        ),
+        "source": Key("str", default="", doc="where the curve comes from, for reports"),
     },
     "bearing": {
-        "gear": Key("str"),
-        "stiffness_N_per_m": Key("vec2", 1.0, check=all_positive, expect="two positive stiffnesses"),
-        "damping_N_s_per_m": Key("vec2", 1.0, check=all_nonneg, expect="two dampings >= 0"),
-        "clearance_um": Key("float", units.UM, check=nonneg, expect="a clearance >= 0"),
+        "gear": Key("str", doc="the gear it supports (one support per gear)"),
+        "stiffness_N_per_m": Key(
+            "vec2", 1.0, check=POSITIVE, expect="two positive stiffnesses", doc="per lateral coordinate"
+        ),
+        "damping_N_s_per_m": Key("vec2", 1.0, check=NONNEG, expect="two dampings >= 0", doc="per lateral coordinate"),
+        "clearance_um": Key("float", units.UM, check=NONNEG, expect="a clearance >= 0", doc="radial clearance"),
     },
     "spline": {
-        "gear": Key("str"),
-        "stiffness_N_per_m": Key("float", 1.0, check=positive, expect="a positive bending stiffness"),
-        "damping_N_s_per_m": Key("vec2", 1.0, check=all_nonneg, expect="two dampings >= 0"),
-        "clearance_um": Key("float", units.UM, check=nonneg, expect="a floating range S2 >= 0"),
-        "friction_coefficient": Key("float", 1.0, check=nonneg, expect="a friction coefficient >= 0"),
-        "spline_radius_mm": Key("float", units.MM, check=positive, expect="a positive radius"),
-        "friction_damping_N_s_per_m": Key("float", 1.0, check=nonneg, expect="a damping >= 0"),
-        "transition_um": Key("float", units.UM, check=positive, expect="a positive width of the stop's ramp"),
+        "gear": Key("str", doc="the floating pinion it supports (one support per gear)"),
+        "stiffness_N_per_m": Key(
+            "float", 1.0, check=POSITIVE, expect="a positive bending stiffness", doc="shaft bending stiffness k_w"
+        ),
+        "damping_N_s_per_m": Key("vec2", 1.0, check=NONNEG, expect="two dampings >= 0", doc="c_wx, c_wy"),
+        "clearance_um": Key("float", units.UM, check=NONNEG, expect="a floating range S2 >= 0", doc="floating range"),
+        "friction_coefficient": Key(
+            "float", 1.0, check=NONNEG, expect="a friction coefficient >= 0", doc="tau_0 of the spline teeth"
+        ),
+        "spline_radius_mm": Key(
+            "float", units.MM, check=POSITIVE, expect="a positive radius", doc="turns the shaft torque into F_N"
+        ),
+        "friction_damping_N_s_per_m": Key("float", 1.0, check=NONNEG, expect="a damping >= 0", doc="c_m"),
+        "transition_um": Key(
+            "float",
+            units.UM,
+            check=POSITIVE,
+            expect="a positive width of the stop's ramp",
+            doc="width of the ramp where the stop of the floating range engages",
+        ),
     },
     "shaft": {
-        "name": Key("str"),
-        "a": Key("str"),
-        "b": Key("str"),
-        "stiffness_Nm_per_rad": Key("float", 1.0, check=positive, expect="a positive torsional stiffness"),
-        "damping_Nm_s_per_rad": Key("float", 1.0, check=nonneg, expect="a damping >= 0"),
+        "name": Key("str", doc="unique shaft name"),
+        "a": Key("str", doc="one body"),
+        "b": Key("str", doc="the other, coaxial body"),
+        "stiffness_Nm_per_rad": Key(
+            "float", 1.0, check=POSITIVE, expect="a positive torsional stiffness", doc="torsional stiffness"
+        ),
+        "damping_Nm_s_per_rad": Key("float", 1.0, check=NONNEG, expect="a damping >= 0", doc="torsional damping"),
     },
     "load_sharing": {
-        "name": Key("str"),
-        "pairs": Key("strs"),
-        "sub_groups": Key("strss", default=[]),
+        "name": Key("str", doc="unique group name"),
+        "pairs": Key("strs", doc="meshes whose load-sharing coefficients are compared"),
+        "sub_groups": Key("strss", default=[], doc="meshes normalised by their own sub-group's mean as well"),
     },
+    "knob": {
+        "keys": Key("strs", doc="dotted model keys the knob sets, e.g. gear.O1.mass_kg"),
+        "mode": Key("str", default="set", check=OneOf(KNOB_MODES), expect="set or scale", doc="set or scale them"),
+    },
+}
+# what each table holds, for the key reference and the JSON Schema; [calibration], [paper] and the names of
+# [knobs] are free: their keys are the model's own
+TABLE_DOCS = {
+    "meta": "name, source, doi, and every decision taken about the source, with its reason",
+    "calibration": "free keys: what was calibrated, how, and the calibrated values",
+    "operating": "input and output body, input power and speed",
+    "solver": "time integration; absent keys are chosen from the model",
+    "gear": "a gear body with two lateral translations and one rotation",
+    "rotor": "a purely torsional inertia (prime mover, load)",
+    "mesh": "a gear pair; the driver is upstream in the power flow",
+    "stiffness": "mesh stiffness over one mesh cycle, the inline table `stiffness = {...}` of a [[mesh]]",
+    "bearing": "lateral support of a gear to ground, per lateral coordinate, with radial clearance",
+    "spline": "floating spline support of a pinion",
+    "shaft": "torsional spring-damper between two coaxial bodies",
+    "load_sharing": "a group of meshes whose load-sharing coefficients are compared",
+    "knobs": "named study knobs, one table [knobs.NAME] each: dotted model keys set (or scaled) together",
+    "knob": "one study knob [knobs.NAME]",
+    "paper": "free keys: reference values printed beside the results",
 }
 TOP_LEVEL = {"meta", "calibration", "operating", "solver", "knobs", "paper", *LIST_TABLES}
 
@@ -219,23 +448,27 @@ class _Reader:
         return out
 
     def value(self, v: Any, spec: Key, where: str) -> Any:
+        """One value checked in the file's unit, returned in SI."""
         kind = spec.kind
         is_num = lambda x: isinstance(x, (int, float)) and not isinstance(x, bool)
+        if spec.word is not None and v == spec.word:
+            return v
         if kind == "float":
             if not is_num(v) or not math.isfinite(v):
-                self.fail(where, f"expected a number, got {v!r}")
-            v = float(v) * spec.factor
+                alternative = f' or "{spec.word}"' if spec.word else ""
+                self.fail(where, f"expected a number{alternative}, got {v!r}")
         elif kind == "int":
             if not isinstance(v, int) or isinstance(v, bool):
                 self.fail(where, f"expected a whole number, got {v!r}")
         elif kind == "str":
             if not isinstance(v, str):
                 self.fail(where, f"expected a text string, got {v!r}")
+            if spec.default is None and not v.strip():  # a required text names something: a blank names nothing
+                self.fail(where, "expected a name, got an empty text")
         elif kind in ("vec2", "vec3", "floats"):
             n = {"vec2": 2, "vec3": 3}.get(kind)
             if not isinstance(v, list) or (n and len(v) != n) or not v or not all(is_num(x) for x in v):
                 self.fail(where, f"expected a list of {n or 'one or more'} numbers, got {v!r}")
-            v = [float(x) * spec.factor for x in v]
         elif kind == "strs":
             if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
                 self.fail(where, f"expected a list of text strings, got {v!r}")
@@ -244,43 +477,54 @@ class _Reader:
                 isinstance(g, list) and all(isinstance(x, str) for x in g) for g in v
             ):
                 self.fail(where, f"expected a list of lists of text strings, got {v!r}")
+        elif kind == "mate":
+            if not (isinstance(v, list) and len(v) == 2 and isinstance(v[0], str) and is_num(v[1])):
+                self.fail(where, f'expected ["GEAR", angle_deg], the name of a gear and an angle, got {v!r}')
+            return v[0], float(v[1]) * spec.factor
         elif kind == "table" and not isinstance(v, dict):
             self.fail(where, f"expected a table, got {v!r}")
         if spec.check is not None and not spec.check(v):
-            shown = v if kind not in ("float", "vec2", "vec3", "floats") else _shown(v, spec.factor)
-            self.fail(where, f"expected {spec.expect}, got {shown}")
+            self.fail(where, f"expected {spec.expect}, got {v}")
+        if kind == "float":
+            return float(v) * spec.factor
+        if kind in ("vec2", "vec3", "floats"):
+            return [float(x) * spec.factor for x in v]
         return v
+
+    def warn(self, where: str, message: str) -> None:
+        warnings.warn(f"{self.path}: {where}: {message}", ModelWarning, stacklevel=2)
+
+
+# the unit suffixes of model-file keys and how the key reference writes them; a longer suffix before one it ends with
+UNIT_SUFFIXES = {
+    "_N_per_mm": "N/mm",
+    "_N_per_m": "N/m",
+    "_N_s_per_m": "N s/m",
+    "_Nm_per_rad": "N m/rad",
+    "_Nm_s_per_rad": "N m s/rad",
+    "_mm_per_s": "mm/s",
+    "_kg_m2": "kg m^2",
+    "_kg_per_m3": "kg/m^3",
+    "_kg": "kg",
+    "_mm": "mm",
+    "_um": "µm",
+    "_deg": "deg",
+    "_rpm": "rpm",
+    "_GPa": "GPa",
+    "_W": "W",
+    "_s": "s",
+    "_cycles": "mesh cycles",
+}
+
+
+def unit_suffix(key: str) -> str:
+    """The unit suffix of a model-file key, or ""."""
+    return next((suffix for suffix in UNIT_SUFFIXES if key.endswith(suffix)), "")
 
 
 def _si_name(key: str) -> str:
     """Model-file key without its unit suffix: `backlash_um` -> `backlash`."""
-    for suffix in (
-        "_N_per_mm",
-        "_N_per_m",
-        "_N_s_per_m",
-        "_Nm_per_rad",
-        "_Nm_s_per_rad",
-        "_mm_per_s",
-        "_kg_m2",
-        "_kg",
-        "_mm",
-        "_um",
-        "_deg",
-        "_rpm",
-        "_GPa",
-        "_W",
-        "_s",
-        "_cycles",
-    ):
-        if key.endswith(suffix):
-            return key[: -len(suffix)]
-    return key
-
-
-def _shown(v, factor):
-    if isinstance(v, list):
-        return [x / factor for x in v]
-    return v / factor
+    return key[: len(key) - len(unit_suffix(key))]
 
 
 # ---------------------------------------------------------------- overrides
@@ -403,14 +647,39 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
             r.fail(f"[{table}]", f"expected an array of tables [[{table}]]")
         return value
 
-    gears = {}
+    def unique(seen: dict, name: str, where: str, label: str, what: str) -> None:
+        """Refuse a name given twice; a dict of models would silently keep only the last."""
+        if name in seen:
+            r.fail(
+                f"{where} key 'name'", f"'{name}' is already the name of {seen[name]}; give every {what} its own name"
+            )
+        seen[name] = label
+
+    body_names: dict[str, str] = {}  # gears and rotors share one name space: the bodies
+    gears, mates, nan = {}, {}, float("nan")
     for i, g in enumerate(items("gear")):
-        d = r.table(g, "gear", f"[[gear]] #{i + 1} '{g.get('name', '?') if isinstance(g, dict) else '?'}'")
-        # the SI names of the schema are the dataclass fields
+        where = f"[[gear]] #{i + 1} '{g.get('name', '?') if isinstance(g, dict) else '?'}'"
+        d = r.table(g, "gear", where)
+        unique(body_names, d["name"], where, f"[[gear]] #{i + 1}", "body (gear or rotor)")
+        mate = d.pop("mates")
+        if mate is not None and d["centre"] is not None:
+            r.fail(f"{where} key 'mates'", "give either centre_mm or mates, not both")
+        if mate is None and d["centre"] is None:
+            r.fail(f"{where} key 'centre_mm'", 'missing; give it, or place the gear by mates = ["GEAR", angle_deg]')
+        if mate is not None:
+            mates[d["name"]] = mate
+        # the SI names of the schema are the dataclass fields; a centre placed by mates and a "solid" mass or
+        # inertia stay NaN until the gears they depend on are read (_place_by_mates, _gear_bodies)
         gears[d["name"]] = Gear(
-            **{**d, "centre": np.array(d["centre"]), "axis": AXES[d["axis"]], "lateral_dofs": tuple(d["lateral_dofs"])}
+            **{
+                **d,
+                **{key: nan for key in ("mass", "inertia") if d[key] == "solid"},
+                "centre": np.full(3, nan) if mate else np.array(d["centre"]),
+                "axis": AXES[d["axis"]],
+                "lateral_dofs": tuple(d["lateral_dofs"]),
+            }
         )
-        if gears[d["name"]].kind == "spur" and d["helix_angle"] != 0:
+        if d["kind"] == "spur" and d["helix_angle"] != 0:
             r.fail(
                 f"[[gear]] '{d['name']}' key 'helix_angle_deg'", 'a spur gear has helix angle 0; use kind = "helical"'
             )
@@ -423,12 +692,11 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
             )
     rotors = {}
     for i, g in enumerate(items("rotor")):
-        d = r.table(g, "rotor", f"[[rotor]] #{i + 1}")
+        where = f"[[rotor]] #{i + 1} '{g.get('name', '?') if isinstance(g, dict) else '?'}'"
+        d = r.table(g, "rotor", where)
+        unique(body_names, d["name"], where, f"[[rotor]] #{i + 1}", "body (gear or rotor)")
         rotors[d["name"]] = Rotor(d["name"], d["inertia"])
     names = list(gears) + list(rotors)
-    duplicates = {n for n in names if names.count(n) > 1}
-    if duplicates:
-        r.fail("[[gear]]/[[rotor]] key 'name'", f"body name '{min(duplicates)}' is used twice; names must be unique")
 
     def body(name, where, allowed=None):
         pool = allowed if allowed is not None else names
@@ -440,14 +708,15 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
             )
         return name
 
-    meshes = {}
+    meshes, mesh_names = {}, {}
     for i, m in enumerate(items("mesh")):
         where = f"[[mesh]] '{m.get('name', i + 1) if isinstance(m, dict) else i + 1}'"
         d = r.table(m, "mesh", where)
+        unique(mesh_names, d["name"], where, f"[[mesh]] #{i + 1}", "mesh")
         body(d["driver"], f"{where} key 'driver'", list(gears))
         body(d["driven"], f"{where} key 'driven'", list(gears))
-        if d["name"] in meshes:
-            r.fail(f"{where} key 'name'", "is used twice; mesh names must be unique")
+        if d["driven"] == d["driver"]:
+            r.fail(f"{where} key 'driven'", f"is '{d['driven']}', the driver too; a mesh joins two different gears")
         meshes[d["name"]] = Mesh(
             d["name"],
             d["driver"],
@@ -457,37 +726,70 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
             d["damping"],
             d["stiffness_phase"],
         )
-    bearings, splines = [], []
-    for i, raw_item in enumerate(items("bearing")):
-        d = r.table(raw_item, "bearing", f"[[bearing]] #{i + 1}")
-        body(d["gear"], f"[[bearing]] #{i + 1} key 'gear'", list(gears))
-        bearings.append(Bearing(**{**d, "stiffness": tuple(d["stiffness"]), "damping": tuple(d["damping"])}))
-    for i, raw_item in enumerate(items("spline")):
-        d = r.table(raw_item, "spline", f"[[spline]] #{i + 1}")
-        body(d["gear"], f"[[spline]] #{i + 1} key 'gear'", list(gears))
-        splines.append(Spline(**{**d, "damping": tuple(d["damping"])}))
-    shafts = tuple(
-        Shaft(
-            d["name"],
-            body(d["a"], f"[[shaft]] '{d['name']}' key 'a'"),
-            body(d["b"], f"[[shaft]] '{d['name']}' key 'b'"),
-            d["stiffness"],
-            d["damping"],
+    _place_by_mates(r, gears, mates, meshes)
+    bearings, splines, supports = [], [], {}
+    for table, out, make in (
+        (
+            "bearing",
+            bearings,
+            lambda d: Bearing(**{**d, "stiffness": tuple(d["stiffness"]), "damping": tuple(d["damping"])}),
+        ),
+        ("spline", splines, lambda d: Spline(**{**d, "damping": tuple(d["damping"])})),
+    ):
+        for i, raw_item in enumerate(items(table)):
+            where = f"[[{table}]] #{i + 1}"
+            d = r.table(raw_item, table, where)
+            body(d["gear"], f"{where} key 'gear'", list(gears))
+            if d["gear"] in supports:
+                r.fail(
+                    f"{where} key 'gear'",
+                    f"'{d['gear']}' already has a lateral support, {supports[d['gear']]}; "
+                    "give each gear exactly one [[bearing]] or [[spline]]",
+                )
+            supports[d["gear"]] = where
+            out.append(make(d))
+    shafts, shaft_names = [], {}
+    for i, s in enumerate(items("shaft")):
+        where = f"[[shaft]] #{i + 1} '{s.get('name', '?') if isinstance(s, dict) else '?'}'"
+        d = r.table(s, "shaft", where)
+        unique(shaft_names, d["name"], where, f"[[shaft]] #{i + 1}", "shaft")
+        if d["a"] == d["b"]:
+            r.fail(f"{where} key 'b'", f"is '{d['b']}', body a too; a shaft joins two different bodies")
+        shafts.append(
+            Shaft(
+                d["name"],
+                body(d["a"], f"{where} key 'a'"),
+                body(d["b"], f"{where} key 'b'"),
+                d["stiffness"],
+                d["damping"],
+            )
         )
-        for d in (r.table(s, "shaft", f"[[shaft]] #{i + 1}") for i, s in enumerate(items("shaft")))
-    )
     operating = Operating(
         body(op["input_body"], "[operating] key 'input_body'"),
         body(op["output_body"], "[operating] key 'output_body'"),
         op["input_power"],
         op["input_speed"],
     )
-    groups = []
+    if operating.output_body == operating.input_body:
+        r.fail(
+            "[operating] key 'output_body'",
+            f"is '{operating.output_body}', the input body too; name the body where the power leaves the transmission",
+        )
+    groups, group_names = [], {}
     for i, g in enumerate(items("load_sharing")):
-        d = r.table(g, "load_sharing", f"[[load_sharing]] #{i + 1}")
+        where = f"[[load_sharing]] #{i + 1} '{g.get('name', '?') if isinstance(g, dict) else '?'}'"
+        d = r.table(g, "load_sharing", where)
+        unique(group_names, d["name"], where, f"[[load_sharing]] #{i + 1}", "load-sharing group")
         for pair in d["pairs"] + [p for sub in d["sub_groups"] for p in sub]:
             if pair not in meshes:
                 r.fail(f"[[load_sharing]] '{d['name']}' key 'pairs'", f"names mesh '{pair}', which does not exist")
+        in_subs = [p for sub in d["sub_groups"] for p in sub]
+        if d["sub_groups"] and sorted(in_subs) != sorted(d["pairs"]):
+            # each pair is normalised by its own sub-group's mean: a pair in none, or in two, has no one normaliser
+            r.fail(
+                f"[[load_sharing]] '{d['name']}' key 'sub_groups'",
+                f"must divide the pairs {d['pairs']} into groups that hold each pair once, got {d['sub_groups']}",
+            )
         groups.append(LoadSharingGroup(d["name"], tuple(d["pairs"]), tuple(tuple(s) for s in d["sub_groups"])))
     _check_knobs(r, raw.get("knobs", {}))
 
@@ -500,7 +802,7 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
         meshes=meshes,
         bearings=tuple(bearings),
         splines=tuple(splines),
-        shafts=shafts,
+        shafts=tuple(shafts),
         operating=operating,
         solver=SolverSettings(**solver),
         load_sharing=tuple(groups),
@@ -508,12 +810,105 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
         paper_reference=raw.get("paper", {}),
     )
     _check_topology(r, t)
-    return _resolve_ltca(r, t)
+    return _resolve_stiffness(r, _gear_bodies(r, t))
+
+
+def _place_by_mates(r: _Reader, gears: dict[str, Gear], mates: dict[str, tuple[str, float]], meshes: dict) -> None:
+    """Put every gear given by `mates = [GEAR, angle]` at its centre distance
+    from GEAR (fgmbs.physics.kinematics.mated_centre), a mate's own mate first."""
+    from fgmbs.physics.kinematics import mated_centre
+
+    joined = {frozenset((m.driver, m.driven)) for m in meshes.values()}
+    placed: set[str] = set()
+
+    def place(name: str, chain: list[str]) -> None:
+        if name not in mates or name in placed:
+            return
+        mate, angle = mates[name]
+        where = f"[[gear]] '{name}' key 'mates'"
+        if mate not in gears:
+            r.fail(where, f"names '{mate}', which is not a gear of this model; expected one of {', '.join(gears)}")
+        if mate in chain:
+            r.fail(where, f"the mates form a cycle {' -> '.join([*chain, mate])}; give one of these gears centre_mm")
+        face = next((g for g in (name, mate) if gears[g].kind == "face"), None)
+        if face is not None:
+            r.fail(where, f"'{face}' is a face gear and mates places cylindrical pairs only; give centre_mm")
+        if frozenset((name, mate)) not in joined:
+            r.fail(where, f"names '{mate}', but no [[mesh]] joins '{name}' and '{mate}'; mate a gear it meshes")
+        place(mate, [*chain, mate])
+        gears[name] = replace(gears[name], centre=mated_centre(gears[mate], gears[name], angle))
+        placed.add(name)
+
+    for name in mates:
+        place(name, [name])
+
+
+def _gear_bodies(r: _Reader, t: Transmission) -> Transmission:
+    """Compute the "solid" masses and inertias, and warn of a given mass or
+    inertia far from the solid body of the gear's size
+    (fgmbs.physics.gear_body), or of a face narrower than one module."""
+    from fgmbs.physics.gear_body import body_size, solid_body
+
+    gears = dict(t.gears)
+    for name, g in t.gears.items():
+        where = f"[[gear]] '{name}'"
+        if g.face_width < g.module:
+            r.warn(
+                f"{where} key 'face_width_mm'",
+                f"{g.face_width * 1e3:g} mm is less than one module ({g.module * 1e3:g} mm), not a gear's "
+                "proportion (faces are some 5 to 40 modules wide); check the value and its unit (mm)",
+            )
+        solid = [key for key, value in (("mass_kg", g.mass), ("inertia_kg_m2", g.inertia)) if math.isnan(value)]
+        pinion = next(  # where a face gear's face width lies follows from the pinion it meshes
+            (
+                t.gears[m.driver if m.driven == name else m.driven]
+                for m in t.meshes.values()
+                if name in (m.driver, m.driven)
+            ),
+            None,
+        )
+        try:
+            radius, bore, width = body_size(g, pinion)
+        except ValueError as exc:
+            if solid:
+                r.fail(f"{where} key '{solid[0]}'", f'"solid" cannot be computed: {exc}')
+            continue  # no reference body; the LTCA reports a face width outside Litvin's limits where it needs one
+        if bore >= radius:
+            r.fail(
+                f"{where} key 'bore_diameter_mm'",
+                f"expected a bore smaller than the body's outer diameter {2e3 * radius:.3f} mm, got {2e3 * bore:g}",
+            )
+        mass, inertia = solid_body(radius, width, bore, g.density)
+        size = (
+            f"radius {radius * 1e3:.4g} mm, bore {2e3 * bore:.4g} mm, width {width * 1e3:.4g} mm, {g.density:g} kg/m^3"
+        )
+        if "mass_kg" in solid:
+            g = replace(g, mass=mass)
+        elif not 1 / PLAUSIBLE_FACTOR <= g.mass / mass <= PLAUSIBLE_FACTOR:
+            r.warn(
+                f"{where} key 'mass_kg'",
+                f"{g.mass:g} kg is {_times(g.mass / mass)} the {mass:.4g} kg of a solid body of the gear's size "
+                f"({size}), more than {PLAUSIBLE_FACTOR:g} times off; check the value and its unit (kg)",
+            )
+        # the inertia against its own mass spread as the solid body: a body heavier than its gear (a shaft, a hub)
+        # passes the mass check, and its inertia is then judged by where that mass sits
+        spread = inertia / mass
+        if "inertia_kg_m2" in solid:
+            g = replace(g, inertia=inertia)
+        elif not 1 / PLAUSIBLE_FACTOR <= g.inertia / (g.mass * spread) <= PLAUSIBLE_FACTOR:
+            r.warn(
+                f"{where} key 'inertia_kg_m2'",
+                f"{g.inertia:g} kg m^2 is {_times(g.inertia / (g.mass * spread))} the {g.mass * spread:.4g} kg m^2 "
+                f"of its {g.mass:g} kg as a solid body of the gear's size ({size}), more than {PLAUSIBLE_FACTOR:g} "
+                "times off; check the value and its unit (kg m^2)",
+            )
+        gears[name] = g
+    return replace(t, gears=gears)
 
 
 def _stiffness(r: _Reader, raw: dict, where: str) -> StiffnessCurve | LtcaSettings:
     """The curve of a stiffness table, or the settings of an LTCA that needs the
-    whole transmission (`_resolve_ltca`)."""
+    whole transmission (`_resolve_stiffness`)."""
     d = r.table(raw, "stiffness", where)
     if d["kind"] == "ltca":
         if d["tip_relief"] > 0 and d["tip_relief_length"] <= 0:
@@ -537,14 +932,26 @@ def _stiffness(r: _Reader, raw: dict, where: str) -> StiffnessCurve | LtcaSettin
     return StiffnessCurve(values, d["source"] or "rectangular")
 
 
-def _resolve_ltca(r: _Reader, t: Transmission) -> Transmission:
-    """Replace every LTCA request by the curve computed at the mesh's nominal load."""
+def _times(ratio: float) -> str:
+    """A ratio to its reference as a warning writes it: "1000.0 times", "0.075 times"."""
+    return f"{ratio:.1f} times" if ratio >= 1 else f"{ratio:.3f} times"
+
+
+def _resolve_stiffness(r: _Reader, t: Transmission) -> Transmission:
+    """Replace every LTCA request by the curve computed at the mesh's nominal
+    load, and warn of a mesh whose nominal load deflects it implausibly far."""
     from fgmbs.model import ltca_cache
     from fgmbs.physics.kinematics import kinematics
 
     requests = {n: m.stiffness for n, m in t.meshes.items() if isinstance(m.stiffness, LtcaSettings)}
-    if not requests:
-        return t
+    if requests and t.operating.input_power == 0:
+        # checked before the LTCA, which at zero load would fail deep inside LAPACK
+        r.fail(
+            "[operating] key 'input_power_W'",
+            f"expected a positive power, got 0: a run without load has no load sharing, and the LTCA stiffness of "
+            f"[[mesh]] '{next(iter(requests))}' is computed at the nominal load (an unloaded run needs a constant, "
+            "table or rectangular stiffness)",
+        )
     kin = kinematics(t)
     meshes = dict(t.meshes)
     for name, settings in requests.items():
@@ -555,6 +962,16 @@ def _resolve_ltca(r: _Reader, t: Transmission) -> Transmission:
             r.fail(f"[[mesh]] '{name}' table 'stiffness'", f"the LTCA cannot be made: {exc}")
         curve = StiffnessCurve(result.stiffness, f"LTCA ({len(result.stiffness)} positions)", result)
         meshes[name] = replace(m, stiffness=curve)
+    for name, m in meshes.items():
+        deflection = kin.nominal_force[name] / m.stiffness.mean
+        if deflection > MAX_STATIC_DEFLECTION:
+            r.warn(
+                f"[[mesh]] '{name}' table 'stiffness'",
+                f"the nominal mesh force {kin.nominal_force[name]:.4g} N over the mean stiffness "
+                f"{m.stiffness.mean / units.N_PER_MM:.4g} N/mm deflects the teeth {deflection / units.UM:.1f} um, more "
+                f"than {MAX_STATIC_DEFLECTION / units.UM:g} um (loaded teeth deflect some 5 to 30 um); check the "
+                "stiffness and its unit (N/mm) or the input power",
+            )
     return replace(t, meshes=meshes)
 
 
@@ -562,30 +979,25 @@ def _check_knobs(r: _Reader, knobs: Any) -> None:
     if not isinstance(knobs, dict):
         r.fail("[knobs]", "expected a table of knobs")
     for name, knob in knobs.items():
-        if (
-            not isinstance(knob, dict)
-            or not isinstance(knob.get("keys"), list)
-            or knob.get("mode", "set") not in ("set", "scale")
-        ):
-            r.fail(f"[knobs.{name}]", 'expected keys = [dotted model keys] and mode = "set" or "scale"')
+        r.table(knob, "knob", f"[knobs.{name}]")
 
 
 def _check_topology(r: _Reader, t: Transmission) -> None:
-    """Centre distances against pitch radii, one lateral support per gear, and
+    """Centre distances against pitch radii, a lateral support for every gear, and
     every body connected to the input through meshes and shafts."""
-    from fgmbs.physics.kinematics import check_mesh_geometry
+    from fgmbs.physics.kinematics import check_helix_hands, check_mesh_geometry
 
     for mesh in t.meshes.values():
         problem = check_mesh_geometry(t.gears[mesh.driver], t.gears[mesh.driven], CENTRE_TOLERANCE)
+        problem = problem or check_helix_hands(t.gears[mesh.driver], t.gears[mesh.driven])
         if problem:
             r.fail(f"[[mesh]] '{mesh.name}'", problem)
-    supported = [b.gear for b in t.bearings] + [s.gear for s in t.splines]
+    supported = {b.gear for b in t.bearings} | {s.gear for s in t.splines}  # at most one each (_build)
     for gear in t.gears:
-        n = supported.count(gear)
-        if n != 1:
+        if gear not in supported:
             r.fail(
                 f"[[gear]] '{gear}'",
-                f"has {n} lateral supports; give it exactly one [[bearing]] or [[spline]] "
+                "has no lateral support; give it one [[bearing]] or [[spline]] "
                 "(a gear with no path to ground cannot carry load)",
             )
     links = [(m.driver, m.driven) for m in t.meshes.values()] + [(s.a, s.b) for s in t.shafts]

@@ -16,6 +16,20 @@ class ModelError(ValueError):
     sentence naming the file, the key and what is expected."""
 
 
+class RunError(ValueError):
+    """A run that cannot give what was asked (shorter than one averaging
+    period, without load, a step Exudyn cannot record, a non-positive duration
+    or tolerance); the message is a sentence naming the file and the fix."""
+
+
+class ModelWarning(UserWarning):
+    """A model value that can be simulated but is probably not meant (a unit
+    slip, a misplaced decimal point); the message is a sentence naming the
+    file, the key, what is implausible and why."""
+
+
+STEEL_DENSITY = 7850.0  # [kg/m^3], the default of a gear body
+
 AXES = {"x": np.array([1.0, 0.0, 0.0]), "y": np.array([0.0, 1.0, 0.0]), "z": np.array([0.0, 0.0, 1.0])}
 
 
@@ -42,6 +56,9 @@ class Gear:
     youngs_modulus: float = 206e9  # [Pa]
     poisson_ratio: float = 0.3
     inner_radius: float | None = None  # face gear: inner radius of the face width [m]; None: centred between limits
+    bore_diameter: float | None = None  # of the gear body [m]; None: none (fgmbs.physics.gear_body)
+    density: float = STEEL_DENSITY  # of the gear body [kg/m^3]
+    helix_hand: str | None = None  # "left" or "right" for a helical gear (sets the sign of its thrust); None otherwise
 
     @property
     def pitch_radius(self) -> float:

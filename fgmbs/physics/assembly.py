@@ -57,10 +57,11 @@ class Assembly:
     load: np.ndarray  # constant generalised load: input and balancing output torque [N m]
 
     def __post_init__(self):
-        # every mesh at once: normal deflection = q @ mesh_matrix.T + error, in mesh order
+        # every mesh at once: tooth-normal deflection = cos(beta_b) x transverse = q @ mesh_matrix.T + error, in
+        # mesh order (ISO 6336-1's projection, MeshKinematics.cos_beta_b)
         t, kin = self.transmission, self.kin
         self.mesh_names = list(t.meshes)
-        self.mesh_matrix = np.array([self.mesh_vector[n] * kin.meshes[n].cos_beta for n in self.mesh_names])
+        self.mesh_matrix = np.array([self.mesh_vector[n] * kin.meshes[n].cos_beta_b for n in self.mesh_names])
         errors = [self.mesh_error[n] for n in self.mesh_names]
         self._error = tuple(
             np.array([getattr(e, key) for e in errors]) for key in ("constant", "amplitude", "omega", "phase")
@@ -173,7 +174,7 @@ class Assembly:
         n, t = self.n, self.transmission
         k_mat, c_mat = np.zeros((n, n)), np.zeros((n, n))
         for name, vec in self.mesh_vector.items():
-            c = vec * self.kin.meshes[name].cos_beta
+            c = vec * self.kin.meshes[name].cos_beta_b
             k_mat += t.meshes[name].stiffness.mean * np.outer(c, c)
             c_mat += t.meshes[name].damping * np.outer(c, c)
         for b in t.bearings:
@@ -210,7 +211,7 @@ class Assembly:
         _, _, k_mat = self.linear_matrices()
         offset = np.zeros(self.n)
         for name, vec in self.mesh_vector.items():
-            c = vec * self.kin.meshes[name].cos_beta
+            c = vec * self.kin.meshes[name].cos_beta_b
             mesh = t.meshes[name]
             offset -= mesh.stiffness.mean * (float(self.mesh_error[name].value(0.0)) - mesh.backlash) * c
         q = np.linalg.lstsq(k_mat, self.load + offset, rcond=None)[0]

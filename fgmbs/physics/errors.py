@@ -31,7 +31,7 @@ class ErrorExcitation:
 
 def mesh_error(transmission, kinematics, mesh_name: str) -> ErrorExcitation:
     """Error excitation of one mesh: the gear centres' error vectors projected
-    on the line of action, e = cos(beta) n . (eps_driver - eps_driven).
+    on the line of action, e = cos(beta_b) n . (eps_driver - eps_driven).
 
     The eccentricity vector of gear i (length E_i, phase eta_i) lies in the
     plane perpendicular to the gear's axis and turns with the gear:
@@ -61,7 +61,7 @@ def mesh_error(transmission, kinematics, mesh_name: str) -> ErrorExcitation:
         constant += sign * g.installation * np.cos(g.installation_phase - alpha)
         e1, e2 = gear_frame(g, kinematics.spin[gear_name])
         rho, psi = np.hypot(k.normal @ e1, k.normal @ e2), np.arctan2(k.normal @ e2, k.normal @ e1)
-        amplitude.append(float(sign * g.eccentricity * rho * k.cos_beta))
+        amplitude.append(float(sign * g.eccentricity * rho * k.cos_beta_b))
         omega.append(float(kinematics.speed[gear_name]))
         phase.append(float(g.eccentricity_phase - psi))
-    return ErrorExcitation(constant * k.cos_beta, tuple(amplitude), tuple(omega), tuple(phase))
+    return ErrorExcitation(constant * k.cos_beta_b, tuple(amplitude), tuple(omega), tuple(phase))

@@ -37,8 +37,10 @@ def dead_zone(x, b, ops=NumpyOps):
 
 
 def mesh_force(x, v, k, c, b, ops=NumpyOps):
-    """Normal mesh force [N] from the mesh deflection x [m], its rate v [m/s],
-    stiffness k [N/m], damping c [N s/m] and half backlash b [m].
+    """Tooth-normal mesh force F_bn [N] from the tooth-normal deflection x [m]
+    (cos(beta_b) x the deflection along the transverse line of action,
+    fgmbs.physics.assembly), its rate v [m/s], stiffness k [N/m], damping
+    c [N s/m] and half backlash b [m], all along the tooth normal.
 
     F = k f(x, b) + c v while the teeth touch. Decision (spec section 10): the
     damper acts only in contact and the teeth can only push, so the force keeps

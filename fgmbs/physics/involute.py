@@ -29,7 +29,8 @@ def transverse_pressure_angle(gear: Gear) -> float:
 
 
 def base_helix_angle(gear: Gear) -> float:
-    """beta_b = atan(tan beta cos alpha_t) [rad]."""
+    """beta_b = atan(tan beta cos alpha_t) [rad] (ISO 21771): the angle by which
+    the tooth normal leans out of the transverse plane of action."""
     return float(np.arctan(np.tan(gear.helix_angle) * np.cos(transverse_pressure_angle(gear))))
 
 

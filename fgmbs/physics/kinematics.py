@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from fgmbs.model.transmission import Gear, ModelError, Transmission
-from fgmbs.physics.involute import transverse_pressure_angle
+from fgmbs.physics.involute import base_helix_angle, transverse_pressure_angle
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -77,6 +77,40 @@ def check_mesh_geometry(a: Gear, b: Gear, tolerance: float) -> str | None:
     return None
 
 
+def mated_centre(mate: Gear, gear: Gear, angle: float) -> np.ndarray:
+    """Centre of a cylindrical `gear` in external mesh with the cylindrical
+    `mate` (a model's `mates = [mate, angle_deg]`) [m]: at the centre distance
+    r_mate + r_gear from the mate's centre, in the mate's transverse plane
+    (same axial position), along cos(angle) l1 + sin(angle) l2, where l1, l2
+    are the mate's lateral axes (a cylindrical gear's are both perpendicular to
+    its axis): angle 0 along the first, 90 degrees along the second."""
+    l1, l2 = mate.lateral_axes
+    return mate.centre + (mate.pitch_radius + gear.pitch_radius) * (np.cos(angle) * l1 + np.sin(angle) * l2)
+
+
+HAND = {"right": 1.0, "left": -1.0}  # helix hand -> sign: a right-hand tooth line turns like a right-hand screw
+
+
+def check_helix_hands(a: Gear, b: Gear) -> str | None:
+    """Why the helix hands of a meshing pair are wrong, or None. A helical gear
+    states its hand, a spur or face gear has none, and the two gears of an
+    external helical pair (every cylindrical pair of fgmbs is external) have
+    opposite hands: only then are their tooth lines parallel where they touch
+    (ISO 21771). The hand sets the direction of a gear's thrust."""
+    for g in (a, b):
+        if g.kind == "helical" and g.helix_hand is None:
+            return f'the helical gear \'{g.name}\' has no helix_hand; give it helix_hand = "left" or "right"'
+        if g.kind != "helical" and g.helix_hand is not None:
+            return f"'{g.name}' is a {g.kind} gear and has no helix; remove its helix_hand"
+    if a.kind == "helical" and a.helix_hand == b.helix_hand:
+        other = "left" if a.helix_hand == "right" else "right"
+        return (
+            f"'{a.name}' and '{b.name}' are both {a.helix_hand}-hand, but the gears of an external pair need "
+            f'opposite hands; set helix_hand = "{other}" on one of them'
+        )
+    return None
+
+
 def pitch_point(a: Gear, b: Gear) -> np.ndarray:
     """World position of the pitch point of a pair [m]."""
     face = _face_pair(a, b)
@@ -113,9 +147,20 @@ class MeshKinematics:
     plane_direction: np.ndarray  # the same direction in the gears' lateral coordinates (2,)
     lever_driver: float  # transverse base radius of the driver [m]
     lever_driven: float  # transverse base radius of the driven gear [m]
-    cos_beta: float  # normal displacement = cos(beta) * transverse displacement
+    base_helix_angle: float  # beta_b [rad]; 0 for spur and face-gear pairs
     pressure_angle: float  # transverse [rad]
     mesh_frequency: float  # [Hz]
+    # world unit vector along the gears' axes: the direction of the axial part of the tooth-normal force on the
+    # driven gear (on the driver: the opposite); zero without a helix
+    axial: np.ndarray
+
+    @property
+    def cos_beta_b(self) -> float:
+        """cos(beta_b), the projection between the transverse plane of action and
+        the tooth normal, which leans beta_b out of it (ISO 6336-1, ISO 21771):
+        normal displacement = cos(beta_b) x transverse displacement along the
+        line of action, transverse force F_bt = cos(beta_b) x normal force F_bn."""
+        return float(np.cos(self.base_helix_angle))
 
     @property
     def direction_angle(self) -> float:
@@ -131,7 +176,7 @@ class Kinematics:
     speed: dict[str, float]  # body -> nominal speed [rad/s] (positive)
     meshes: dict[str, MeshKinematics]
     nominal_torque: dict[str, float]  # body -> torque it passes on [N m]
-    nominal_force: dict[str, float]  # mesh -> nominal normal mesh force [N]
+    nominal_force: dict[str, float]  # mesh -> nominal tooth-normal mesh force F_bn [N]
     output_torque: float  # torque that balances the input at the output body [N m]
 
 
@@ -196,7 +241,11 @@ def kinematics(t: Transmission) -> Kinematics:
             )
         lever_i = float(n @ np.cross(spin[gi.name], p - gi.centre))
         lever_j = float(n @ np.cross(spin[gj.name], p - gj.centre))
-        helix = gi.helix_angle if gi.kind != "face" else gj.helix_angle
+        beta_b = base_helix_angle(gi if gi.kind != "face" else gj)
+        # the force turns the driven gear forwards, along t = spin x radius; a right-hand tooth line runs along
+        # sin(beta_b) t + cos(beta_b) spin, so the flank normal with a forward transverse part, cos(beta_b) t -
+        # sin(beta_b) spin, pushes the gear against its spin (a left-hand one: along it)
+        axial = -HAND[gj.helix_hand] * spin[gj.name] if gj.kind == "helical" else np.zeros(3)
         meshes[m.name] = MeshKinematics(
             m.name,
             m.driver,
@@ -206,9 +255,10 @@ def kinematics(t: Transmission) -> Kinematics:
             w_i,
             lever_i,
             lever_j,
-            float(np.cos(helix)),
+            beta_b,
             alpha,
             speed[gi.name] * gi.teeth / (2 * np.pi),
+            axial,
         )
     torque, force = _torque_flow(t, meshes)
     if t.operating.output_body not in torque:
@@ -223,7 +273,9 @@ def _torque_flow(t: Transmission, meshes: dict[str, MeshKinematics]) -> tuple[di
     """Nominal torques [N m] and normal mesh forces [N] when every split divides
     power equally: a torque passes through a shaft whole and divides equally
     among the meshes its body drives; a body driven by several meshes adds up
-    their torques."""
+    their torques. A mesh's share T of its driver's torque is the transverse
+    force F_bt = T / r_b1 along the line of action and the tooth-normal force
+    F_bn = F_bt / cos(beta_b) (ISO 6336-1 with ISO 21771's base helix angle)."""
     feeders = {b: [m for m in t.meshes.values() if m.driven == b] for b in t.bodies}
     torque = {t.operating.input_body: t.operating.input_torque}
     force: dict[str, float] = {}
@@ -237,7 +289,7 @@ def _torque_flow(t: Transmission, meshes: dict[str, MeshKinematics]) -> tuple[di
             driven = [m for m in t.meshes.values() if m.driver == body]
             for m in driven:
                 k = meshes[m.name]
-                force[m.name] = torque[body] / (len(driven) * k.lever_driver * k.cos_beta)
+                force[m.name] = torque[body] / (len(driven) * k.lever_driver * k.cos_beta_b)
             for s in t.shafts:
                 other = s.b if s.a == body else s.a if s.b == body else None
                 if other is not None and other not in torque:
@@ -245,7 +297,7 @@ def _torque_flow(t: Transmission, meshes: dict[str, MeshKinematics]) -> tuple[di
         for body in t.bodies:
             if body not in torque and feeders[body] and all(m.name in force for m in feeders[body]):
                 torque[body] = sum(
-                    force[m.name] * meshes[m.name].cos_beta * meshes[m.name].lever_driven for m in feeders[body]
+                    force[m.name] * meshes[m.name].cos_beta_b * meshes[m.name].lever_driven for m in feeders[body]
                 )
                 progress = True
     return torque, force

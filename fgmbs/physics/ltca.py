@@ -17,8 +17,11 @@ so this LCP is the optimality condition of a strictly convex quadratic
 program and its solution is unique). The approach Z gives the loaded
 transmission error dphi = Z / r_b1 at 0.1, 0.5 and 0.9 of the nominal torque T,
 fitted by dphi(T) = a + b T + c T^(2/3); the stiffness is the one the
-multibody mesh law needs, which multiplies the normal deflection
-(cos(beta) x transverse): k = T / (r_b1^2 cos^2(beta) dphi(T)).
+multibody mesh law needs, which multiplies the tooth-normal deflection
+(cos(beta_b) x transverse, beta_b the base helix angle, as ISO 6336-1
+projects the transverse plane of action on the tooth normal):
+k = T / (r_b1^2 cos^2(beta_b) dphi(T)). Its transverse counterpart, the
+torsional stiffness over r_b1^2, is k cos^2(beta_b) = T / (r_b1^2 dphi(T)).
 
 Loads, approaches and compliances are transverse (the axial component of a
 helical tooth load is not followed into the tooth)."""
@@ -34,7 +37,7 @@ from fgmbs.physics import involute as inv
 from fgmbs.physics.face_gear import FaceGearGeometry, face_gear_geometry
 from fgmbs.physics.tooth_compliance import beam_compliance, foundation_compliance, hertz_compliance
 
-VERSION = 6  # bump when the results of this module change (invalidates cached curves)
+VERSION = 7  # bump when the results of this module change (invalidates cached curves)
 
 
 @dataclass(frozen=True)
@@ -67,7 +70,22 @@ class PairStiffness:
     # cylindrical pair, the slice at the face-gear pitch radius m z / 2 (alpha_L = alpha_n) of a face-gear pair;
     # the multibody model adds it to the layout's mesh phase (fgmbs.physics.mesh_phasing) [cycles, in [0, 1)]
     pitch_position: float
+    base_helix_angle: float  # beta_b [rad]; 0 for a face-gear pair
+    face_width: float  # loaded face width b: common face of a cylindrical pair, engaged face of a face-gear pair [m]
     face_gear: FaceGearGeometry | None = None
+
+    @property
+    def transverse_stiffness(self) -> np.ndarray:
+        """c_t = F_bt / delta_t = k cos^2(beta_b) per position [N/m]: the stiffness in
+        the transverse plane of action, from F_bt = F_bn cos(beta_b) and
+        delta_t = delta_n / cos(beta_b) (ISO 6336-1's plane for c' and c_gamma)."""
+        return self.stiffness * np.cos(self.base_helix_angle) ** 2
+
+    @property
+    def c_gamma(self) -> float:
+        """Mesh stiffness c_gamma = mean c_t / b [N/m^2] (ISO 6336-1: the cycle mean of
+        the transverse stiffness per unit face width; 1 N/(mm um) = 1e9 N/m^2)."""
+        return float(self.transverse_stiffness.mean() / self.face_width)
 
     def dphi(self, torque):
         """Fitted loaded transmission error at `torque` [N m] per position [rad]."""
@@ -332,18 +350,21 @@ def _face_points(pinion: Gear, face: Gear, settings: LtcaSettings):
 def pair_stiffness(
     driver: Gear, driven: Gear, normal_force: float, settings: LtcaSettings = LtcaSettings()
 ) -> PairStiffness:
-    """LTCA of one pair at the nominal normal mesh force [N] (the multibody
-    model's convention: transverse force = normal force x cos beta)."""
+    """LTCA of one pair at the nominal tooth-normal mesh force F_bn [N] (the
+    multibody model's convention: transverse force F_bt = F_bn cos(beta_b),
+    ISO 6336-1)."""
     if driven.kind == "face" or driver.kind == "face":
         pinion, face = (driver, driven) if driven.kind == "face" else (driven, driver)
         points, hertz, r_b, width, info = _face_points(pinion, face, settings)
-        cos_beta = 1.0
+        beta_b = 0.0
     else:
         points, hertz, r_b, width, info = _cylindrical_points(driver, driven, settings)
-        cos_beta = float(np.cos(driver.helix_angle))
+        beta_b = inv.base_helix_angle(driver)
+    cos_beta_b = float(np.cos(beta_b))
+    face_width = settings.slices * width  # the slices cover the loaded face
     # neighbouring slices tied so that a load spreads over about one tooth height across the face
     coupling = (inv.DEDENDUM + inv.ADDENDUM) * driver.module / width
-    transverse_load = normal_force * cos_beta
+    transverse_load = normal_force * cos_beta_b
     torque = transverse_load * r_b
     loads = np.array(settings.load_fractions) * torque
     positions = np.arange(settings.positions) / settings.positions
@@ -364,7 +385,7 @@ def pair_stiffness(
     coef = np.linalg.lstsq(basis, te.T, rcond=None)[0]
     a, b, c = coef[0], coef[1] / torque, coef[2] / torque ** (2.0 / 3.0)
     dphi_nominal = a + b * torque + c * torque ** (2.0 / 3.0)
-    stiffness = torque / (r_b**2 * cos_beta**2 * dphi_nominal)
+    stiffness = torque / (r_b**2 * cos_beta_b**2 * dphi_nominal)
     contact_ratio = info["contact_ratio"] if info["contact_ratio"] is not None else float(geometric_contact.mean())
     return PairStiffness(
         positions=positions,
@@ -381,5 +402,7 @@ def pair_stiffness(
         overlap_ratio=float(info["overlap_ratio"]),
         settings=settings,
         pitch_position=info["pitch_position"],
+        base_helix_angle=beta_b,
+        face_width=face_width,
         face_gear=info["face_gear"],
     )

@@ -15,6 +15,8 @@ STEP_SAFETY = 0.8  # margin for stiffness fluctuation and contact switching
 STEPS_PER_MESH_PERIOD = 20  # resolution of the fastest mesh-stiffness cycle
 TRANSIENT_DECAY = 100.0  # the start-up transient is over when the slowest mode has decayed by this factor
 TRANSIENT_BOUNDS = (0.05, 0.5)  # [s]
+MIN_MESH_CYCLES = 20  # an average over fewer cycles of the slowest mesh still carries its stiffness ripple
+MIN_PERIODS = 2  # a standard error needs at least two period means
 
 
 @dataclass(frozen=True)
@@ -59,11 +61,14 @@ def choose_step(asm: Assembly) -> StepChoice:
 
 def transient_bound(asm: Assembly) -> float:
     """Time for the slowest-decaying elastic mode to fall by TRANSIENT_DECAY
-    [s], within TRANSIENT_BOUNDS; the rigid-body rotation (lambda = 0) is left out."""
+    [s], within TRANSIENT_BOUNDS; the rigid-body rotation (lambda = 0) is left
+    out. A model without damping never decays: the upper bound."""
     lam = eigenvalues(asm)
     decay = -lam.real[np.abs(lam) > 1.0]
-    slowest = decay[decay > 0].min()
-    return float(np.clip(np.log(TRANSIENT_DECAY) / slowest, *TRANSIENT_BOUNDS))
+    decaying = decay[decay > 1e-9 * np.abs(lam).max()]
+    if not len(decaying):
+        return TRANSIENT_BOUNDS[1]
+    return float(np.clip(np.log(TRANSIENT_DECAY) / decaying.min(), *TRANSIENT_BOUNDS))
 
 
 def excitation_periods(asm: Assembly) -> list[tuple[float, str]]:
@@ -76,3 +81,29 @@ def excitation_periods(asm: Assembly) -> list[tuple[float, str]]:
     for name, k in asm.kin.meshes.items():
         out.append((1.0 / k.mesh_frequency, f"mesh cycle {name}"))
     return sorted(out, reverse=True)
+
+
+@dataclass(frozen=True)
+class AveragingFloor:
+    period: float  # [s] the slowest excitation period, the unit the coefficients are averaged over
+    label: str  # which excitation it is
+    periods: int  # fewest whole periods that make a coefficient meaningful
+    reason: str
+
+
+def averaging_floor(asm: Assembly) -> AveragingFloor:
+    """Fewest whole periods of the slowest excitation to average over: at
+    least MIN_MESH_CYCLES cycles of the slowest mesh (its stiffness ripple
+    averages out to 1/MIN_MESH_CYCLES of a cycle), one turn of every gear with
+    an eccentricity (the slowest period is the longest of those turns), and
+    MIN_PERIODS periods for a standard error."""
+    period, label = excitation_periods(asm)[0]
+    slowest_mesh = max(1.0 / k.mesh_frequency for k in asm.kin.meshes.values())
+    cycles = int(np.ceil(MIN_MESH_CYCLES * slowest_mesh / period - 1e-9))
+    periods = max(MIN_PERIODS, cycles)
+    reason = (
+        f"{MIN_MESH_CYCLES} cycles of the slowest mesh"
+        if cycles >= MIN_PERIODS
+        else f"{MIN_PERIODS} periods for a standard error"
+    )
+    return AveragingFloor(period, label, periods, reason)

@@ -21,17 +21,18 @@ class Case:
     duration: float | None = None
     step: float | None = None
     histories: str | None = None  # folder to save the time histories to (not part of the key)
+    tolerance: float | None = None  # average until every coefficient's standard error is below it (pipeline.run)
+    max_duration: float | None = None  # [s] the longest run a tolerance may ask for
 
     @property
     def key(self) -> str:
         """Content hash of the model file, the overrides and the run options:
         the same case of a rerun has the same key, a changed model file a new one."""
         text = Path(self.model).read_bytes()
-        spec = json.dumps(
-            {"params": self.params, "fixed": self.fixed, "duration": self.duration, "step": self.step},
-            sort_keys=True,
-            default=float,
-        )
+        options = {"params": self.params, "fixed": self.fixed, "duration": self.duration, "step": self.step}
+        if self.tolerance is not None:  # absent otherwise: the cases stored before tolerances keep their keys
+            options.update(tolerance=self.tolerance, max_duration=self.max_duration)
+        spec = json.dumps(options, sort_keys=True, default=float)
         return hashlib.sha256(text + spec.encode()).hexdigest()[:20]
 
 
@@ -41,13 +42,37 @@ def cartesian(
     fixed: dict | None = None,
     duration: float | None = None,
     step: float | None = None,
+    tolerance: float | None = None,
+    max_duration: float | None = None,
 ) -> list[Case]:
     """Every combination of the grid's values, in the grid's order (first name slowest)."""
     names = list(grid)
     return [
-        Case(str(model), dict(zip(names, values)), dict(fixed or {}), duration, step)
+        Case(
+            str(model),
+            dict(zip(names, values)),
+            dict(fixed or {}),
+            duration,
+            step,
+            tolerance=tolerance,
+            max_duration=max_duration,
+        )
         for values in itertools.product(*(grid[n] for n in names))
     ]
+
+
+def invalid_cases(cases: list[Case]) -> list[tuple[Case, str]]:
+    """The cases whose overrides the model file rejects, with the loader's sentence: loading is cheap
+    (LTCA curves are cached, and warmed here for the workers), a simulation is not."""
+    from fgmbs.model import ModelError, load_model
+
+    invalid = []
+    for case in cases:
+        try:
+            load_model(case.model, {**case.fixed, **case.params})
+        except ModelError as exc:
+            invalid.append((case, str(exc)))
+    return invalid
 
 
 def evaluate(case: Case) -> dict:
@@ -62,7 +87,14 @@ def evaluate(case: Case) -> dict:
     row = {"key": case.key, "case": asdict(case), "params": case.params}
     try:
         t = load_model(case.model, {**case.fixed, **case.params})
-        done = run(t, duration=case.duration, step=case.step, progress=False)
+        done = run(
+            t,
+            duration=case.duration,
+            step=case.step,
+            progress=False,
+            tolerance=case.tolerance,
+            max_duration=case.max_duration,
+        )
         results, ls = done.results, done.load_sharing
     except (ModelError, SimulationDiverged, ValueError) as exc:
         return {**row, "status": "failed", "error": str(exc), "wall_s": time.perf_counter() - started}
@@ -84,5 +116,6 @@ def evaluate(case: Case) -> dict:
         "dlsc": dlsc,
         "spline_radius": radial,
         "mean_torque_Nm": {n: p.mean_torque for n, p in ls.pairs.items()},
+        "precision": results.info.get("precision"),  # with a tolerance: standard error reached, met or not
         "wall_s": time.perf_counter() - started,
     }

@@ -12,7 +12,7 @@ from fgmbs.studies.cases import Case
 from fgmbs.studies.catalogue import REDUCED_DURATION, REDUCED_RUN, STUDIES, Study, reduced
 from fgmbs.studies.execute import run_sweep
 from fgmbs.studies.store import Store
-from fgmbs.studies.table import write_tables
+from fgmbs.studies.table import coefficient_keys, write_tables
 
 
 def run_study(
@@ -24,8 +24,11 @@ def run_study(
     scheduler=None,
     workers: int | None = None,
     progress: bool = True,
+    tolerance: float | None = None,
+    max_duration: float | None = None,
 ) -> dict:
-    """Run one study; return {"name", "title", "figure", "reading", "wall_s"}."""
+    """Run one study; return {"name", "title", "figure" (None when every case failed: nothing to draw),
+    "reading", "wall_s", "rows"}."""
     from fgmbs.model import load_model
     from fgmbs.viz.study_figures import plot_histories, plot_stiffness, plot_sweeps
 
@@ -42,6 +45,7 @@ def run_study(
             "figure": figure,
             "wall_s": 0.0,
             "reading": _stiffness_reading(t),
+            "rows": [],
         }
     if grid == "reduced":
         study, run_fixed, duration = reduced(study), dict(REDUCED_RUN), REDUCED_DURATION
@@ -49,7 +53,22 @@ def run_study(
         run_fixed, duration = {"solver.averaging_turns": turns}, None
     histories = str(folder / "histories") if study.kind == "histories" else None
     per_sweep = [
-        (s, [Case(str(model), s.params(v), {**run_fixed, **s.fixed}, duration, None, histories) for v in s.values])
+        (
+            s,
+            [
+                Case(
+                    str(model),
+                    s.params(v),
+                    {**run_fixed, **s.fixed},
+                    duration,
+                    None,
+                    histories,
+                    tolerance,
+                    max_duration,
+                )
+                for v in s.values
+            ],
+        )
         for s in study.sweeps
     ]
     all_cases = [c for _, cases in per_sweep for c in cases]
@@ -57,7 +76,9 @@ def run_study(
     write_tables(rows, folder)
     by_key = {r["key"]: r for r in rows}
     sweeps = [(s, [by_key[c.key] for c in cases]) for s, cases in per_sweep]
-    if study.kind == "histories":
+    if not any(r["status"] == "ok" for r in rows):
+        figure = None
+    elif study.kind == "histories":
         plot_histories(study, _histories(sweeps, model, histories), figure)
     else:
         plot_sweeps(study, sweeps, figure)
@@ -67,6 +88,7 @@ def run_study(
         "figure": figure,
         "reading": _reading(study, sweeps),
         "wall_s": float(sum(r["wall_s"] for r in rows)),
+        "rows": rows,
     }
 
 
@@ -84,12 +106,15 @@ def _histories(sweeps, model, folder) -> list[tuple]:
         case = row["case"]
         asm = assemble(load_model(model, {**case["fixed"], **case["params"]}))
         results = Results.load(Path(folder) / f"{row['key']}.npz")
-        items.append((sweep.label, results, load_sharing(results, asm), dimensionless_time_scale(asm, "12")))
+        groups = {g.name: g.pairs for g in asm.transmission.load_sharing}
+        first_mesh = next(iter(asm.transmission.meshes))  # the reference machine's: 12, as the paper scales τ
+        omega_n = dimensionless_time_scale(asm, first_mesh)
+        items.append((sweep.label, results, load_sharing(results, asm), omega_n, groups))
     return items
 
 
 def _reading(study: Study, sweeps) -> str:
-    """A sentence per sweep: where each headline coefficient starts, ends and peaks."""
+    """A sentence per sweep: where each group's coefficient starts, ends and peaks."""
     lines = []
     for sweep, rows in sweeps:
         ok = [r for r in rows if r["status"] == "ok"]
@@ -98,7 +123,7 @@ def _reading(study: Study, sweeps) -> str:
             lines.append(f"{sweep.label}: every case failed ({rows[0]['error']}).")
             continue
         parts = []
-        for key in ("Omega_I", "Omega_II", "Omega_II_global"):
+        for key in coefficient_keys(ok):
             values = np.array([r["dlsc"].get(key, np.nan) for r in ok])
             if len(ok) == 1:
                 parts.append(f"{key.replace('Omega_', 'Ω_')} = {values[0]:.3f}")
@@ -131,8 +156,9 @@ def _stiffness_reading(t) -> str:
     return "\n".join(lines)
 
 
-def run_studies(names: list[str], model: str | Path, out: str | Path, **options) -> Path:
-    """Run the named studies ("all" for every one) and write out/report.md."""
+def run_studies(names: list[str], model: str | Path, out: str | Path, **options) -> tuple[Path, list[dict]]:
+    """Run the named studies ("all" for every one), write out/report.md; return
+    its path and every study's part (see run_study)."""
     selected = list(STUDIES) if names == ["all"] else names
     unknown = [n for n in selected if n not in STUDIES]
     if unknown:
@@ -143,8 +169,9 @@ def run_studies(names: list[str], model: str | Path, out: str | Path, **options)
     wall = time.perf_counter() - started
     cpu = sum(p["wall_s"] for p in parts)
     header = (
-        f"Grid: {options.get('grid', 'paper')}; O10 turns averaged per case: {options.get('turns', 2)} "
-        "(the standard error of stage-II means is about ±0.015 at 2 turns: differences below that are noise). "
+        f"Grid: {options.get('grid', 'paper')}; turns of the slowest excitation averaged per case: "
+        f"{options.get('turns', 2)} (in the reference machine O10's: the standard error of stage-II means is "
+        "about ±0.015 at 2 turns, differences below that are noise). "
         f"This run: {wall / 60:.1f} min wall for {cpu / 60:.1f} min of case time (cases run in parallel; "
         "cases already in the store are not run again)."
     )
@@ -153,7 +180,7 @@ def run_studies(names: list[str], model: str | Path, out: str | Path, **options)
         lines += [
             f"## {p['title']}",
             "",
-            f"![{p['name']}]({p['figure'].relative_to(out)})",
+            f"![{p['name']}]({p['figure'].relative_to(out)})" if p["figure"] else "(no figure: every case failed)",
             "",
             p["reading"],
             "",
@@ -162,4 +189,4 @@ def run_studies(names: list[str], model: str | Path, out: str | Path, **options)
         ]
     report = out / "report.md"
     report.write_text("\n".join(lines))
-    return report
+    return report, parts

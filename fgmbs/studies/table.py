@@ -7,14 +7,34 @@ import json
 from pathlib import Path
 
 
+def coefficient_keys(rows: list[dict]) -> list[str]:
+    """The Omega_<group> (and Omega_<group>_global) keys of the model's load-sharing groups, in the
+    order the rows give them: every model names its own groups."""
+    return list(dict.fromkeys(k for r in rows if r["status"] == "ok" for k in r["dlsc"] if k.startswith("Omega_")))
+
+
+def standard_errors(dlsc: dict) -> dict[str, float]:
+    """Omega_<group>[_global] -> its standard error (that of the pair that sets it; fgmbs.load_sharing)."""
+    out = {f"Omega_{g}": e for g, e in dlsc.get("omega_spread", {}).items()}
+    out.update({f"Omega_{g}_global": e for g, e in dlsc.get("omega_global_spread", {}).items()})
+    return out
+
+
 def flat(row: dict) -> dict:
-    """One CSV record: swept values, Omega_*, every pair's mean and peak, pinion displacements, wall time, status."""
+    """One CSV record: swept values, Omega_* with their standard errors (`se_Omega_*`), every pair's mean,
+    standard error and peak, with a tolerance whether it was met, pinion displacements, wall time, status."""
     out = dict(row["params"])
     dlsc = row.get("dlsc", {})
-    out.update({k: v for k, v in dlsc.items() if k.startswith("Omega_")})
+    errors = standard_errors(dlsc)
+    for key in (k for k in dlsc if k.startswith("Omega_")):
+        out[key] = dlsc[key]
+        out[f"se_{key}"] = errors[key]
     for pair, values in dlsc.get("pairs", {}).items():
         out[f"mean_{pair}"] = values["mean"]
+        out[f"se_{pair}"] = values["spread"]
         out[f"peak_{pair}"] = values["peak"]
+    if row.get("precision"):
+        out.update(tolerance=row["precision"]["tolerance"], tolerance_met=row["precision"]["met"])
     for gear, r in row.get("spline_radius", {}).items():
         out[f"R_{gear}_mean_um"] = r["mean_um"]
         out[f"R_{gear}_max_um"] = r["max_um"]
@@ -40,6 +60,7 @@ def write_tables(rows: list[dict], folder: str | Path, json_path: str | Path | N
                 "error": r["error"],
                 "wall_s": r["wall_s"],
                 "dlsc": r.get("dlsc", {}),
+                "precision": r.get("precision"),
                 "spline_radius": r.get("spline_radius", {}),
             }
             for r in rows

@@ -12,6 +12,8 @@ Entity paths:
 - `world/mesh_forces/MESH` arrow of a mesh force at its pitch point
 - `plots/dlsc/MESH`, `plots/mesh_force/MESH` [N], `plots/bearing_force/GEAR/A` [N],
   `plots/spline_radius/GEAR` [µm]
+- `plots/sensors/NAME` (a column index below it where the sensor has several) every sensor a
+  `customize` function added (fgmbs.solve.Simulation), in its own units
 - `info` the model, its parameters and the amplification (static)"""
 
 from __future__ import annotations
@@ -198,7 +200,9 @@ def blueprint():
             ),
             column_shares=[3, 2],
         ),
-        rrb.TimePanel(play_state="paused"),
+        # rerun logs a time panel's play state apart from its other fields, and warns about (and drops) the
+        # empty chunk the others make when none is given: name the timeline it shows, which it should anyway
+        rrb.TimePanel(timeline=TIMELINE, play_state="paused"),
         collapse_panels=True,
     )
 
@@ -298,6 +302,11 @@ def record(
             indexes=index,
             columns=rr.Scalars.columns(scalars=results[f"spline_radius.{s.gear}"][::stride] * 1e6),
         )
+    for name in (k.removeprefix("sensor.") for k in results.series if k.startswith("sensor.")):
+        values = results[f"sensor.{name}"][::stride]
+        columns = {"": values} if values.ndim == 1 else {f"/{j}": values[:, j] for j in range(values.shape[1])}
+        for suffix, column in columns.items():
+            rec.send_columns(f"plots/sensors/{name}{suffix}", indexes=index, columns=rr.Scalars.columns(scalars=column))
     rec.disconnect()  # writes the footer of the file
     return {"log_s": time.perf_counter() - started, "samples": len(time_s), "decimation": stride}
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-BRANCHES = ("12", "13", "610", "710", "810", "910")
+from fgmbs.studies.table import coefficient_keys
 
 
 def _pyplot():
@@ -20,22 +20,25 @@ def _pyplot():
 
 
 def plot_sweeps(study, sweeps: list[tuple], path: str | Path) -> Path:
-    """One panel per sweep: Omega_I, Omega_II (paper, per pinion) and
-    Omega_II_global bold, the branch means thin, against the swept value;
-    `sweeps` = [(Sweep, rows)]. Spline studies get a panel of R4, R5."""
+    """One panel per sweep: every group's coefficient Omega_<group> bold (its global
+    normalisation dashed), every pair's mean thin, against the swept value;
+    `sweeps` = [(Sweep, rows)]. Spline studies get a panel of the pinions' R."""
     plt = _pyplot()
-    with_radius = any(r.get("spline_radius") for _, rows in sweeps for r in rows) and study.name == "spline_clearance"
+    first_ok = [r for r in sweeps[0][1] if r["status"] == "ok"]
+    with_radius = study.name == "spline_clearance" and bool(first_ok) and bool(first_ok[0].get("spline_radius"))
     panels = len(sweeps) + with_radius
     columns = min(panels, 2)
     rows_of_panels = -(-panels // columns)
     fig, grid = plt.subplots(rows_of_panels, columns, figsize=(6.0 * columns, 4.0 * rows_of_panels), squeeze=False)
     axes = grid.reshape(1, -1)
+    markers = "osD^vP*X"
     for ax, (sweep, rows) in zip(axes[0], sweeps):
         ok = [r for r in rows if r["status"] == "ok"]
         x = np.array([r["params"][sweep.knob] for r in ok]) * study.x_scale
-        for key, style in (("Omega_I", "-o"), ("Omega_II", "-s"), ("Omega_II_global", "--^")):
+        for i, key in enumerate(coefficient_keys(rows)):
+            style = ("--" if key.endswith("_global") else "-") + markers[i % len(markers)]
             ax.plot(x, [r["dlsc"].get(key, np.nan) for r in ok], style, lw=2, label=key.replace("Omega_", "Ω_"))
-        for pair in BRANCHES:
+        for pair in dict.fromkeys(p for r in ok for p in r["dlsc"]["pairs"]):
             ax.plot(x, [r["dlsc"]["pairs"][pair]["mean"] for r in ok], lw=0.7, alpha=0.6, label=f"Ω{pair}")
         failed = [r["params"][sweep.knob] * study.x_scale for r in rows if r["status"] != "ok"]
         for value in failed:
@@ -46,15 +49,16 @@ def plot_sweeps(study, sweeps: list[tuple], path: str | Path) -> Path:
         if study.log_x:
             ax.set_xscale("log")
     axes[0, 0].set_ylabel("dynamic load-sharing coefficient")
-    axes[0, 0].legend(fontsize=7, ncol=2)
+    labelled = next((ax for ax in axes[0] if ax.get_legend_handles_labels()[0]), None)
+    if labelled is not None:  # a panel whose cases all failed has nothing to label
+        labelled.legend(fontsize=7, ncol=2)
     if with_radius:
         ax = axes[0, len(sweeps)]
-        sweep, rows = sweeps[0]
-        ok = [r for r in rows if r["status"] == "ok"]
-        x = np.array([r["params"][sweep.knob] for r in ok]) * study.x_scale
-        for gear in ok[0]["spline_radius"]:
-            ax.plot(x, [r["spline_radius"][gear]["mean_um"] for r in ok], "-o", label=f"R {gear} mean")
-            ax.plot(x, [r["spline_radius"][gear]["max_um"] for r in ok], "--", label=f"R {gear} max")
+        sweep = sweeps[0][0]
+        x = np.array([r["params"][sweep.knob] for r in first_ok]) * study.x_scale
+        for gear in first_ok[0]["spline_radius"]:
+            ax.plot(x, [r["spline_radius"][gear]["mean_um"] for r in first_ok], "-o", label=f"R {gear} mean")
+            ax.plot(x, [r["spline_radius"][gear]["max_um"] for r in first_ok], "--", label=f"R {gear} max")
         ax.plot(x, x, "k:", lw=0.7, label="R = S2")
         ax.set_xlabel(study.x_label)
         ax.set_ylabel("pinion radial displacement R [µm]")
@@ -67,17 +71,21 @@ def plot_sweeps(study, sweeps: list[tuple], path: str | Path) -> Path:
 
 
 def plot_histories(study, items: list[tuple], path: str | Path) -> Path:
-    """Stage-I and stage-II coefficients over dimensionless time, one row per
-    case; `items` = [(label, Results, LoadSharing, time scale omega_n)]."""
+    """Every pair's coefficient over dimensionless time, one row per case and one
+    column per load-sharing group (every mesh in one where the model has none);
+    `items` = [(label, Results, LoadSharing, time scale omega_n, {group: pairs})]."""
     plt = _pyplot()
-    fig, axes = plt.subplots(len(items), 2, figsize=(12, 2.6 * len(items)), squeeze=False, sharex=True)
-    for row, (label, results, ls, omega_n) in zip(axes, items):
+    groups = items[0][4] or {"": tuple(items[0][2].pairs)}
+    fig, axes = plt.subplots(
+        len(items), len(groups), figsize=(6.0 * len(groups), 2.6 * len(items)), squeeze=False, sharex=True
+    )
+    for row, (label, results, ls, omega_n, _) in zip(axes, items):
         tau = results.time * omega_n
-        for ax, pairs, stage in ((row[0], ("12", "13"), "I"), (row[1], ("610", "710", "810", "910"), "II")):
+        for ax, (group, pairs) in zip(row, groups.items()):
             for pair in pairs:
                 ax.plot(tau, ls.series[pair], lw=0.4, label=f"Ω{pair} = {ls.pairs[pair].mean:.3f}")
             ax.axhline(1.0, color="k", lw=0.5)
-            ax.set_title(f"{label}: stage {stage}", fontsize=9)
+            ax.set_title(f"{label}: " + (f"group {group}" if group else "every mesh"), fontsize=9)
             ax.legend(fontsize=7, loc="upper right", ncol=2)
     for ax in axes[-1]:
         ax.set_xlabel("dimensionless time τ = ω_n t")

@@ -3,6 +3,9 @@ torque balance through every ratio, step convergence, divergence handling and
 the command line's outputs."""
 
 import json
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -168,3 +171,45 @@ def test_cli_run_writes_summary_histories_and_plot(tmp_path, reference_model_pat
     assert saved.info["steps"] == data["steps"]
     assert np.array_equal(saved.time, saved.time[np.argsort(saved.time)])
     assert saved.coordinate("O4.x").shape == saved.time.shape
+
+
+@pytest.mark.parametrize(
+    # --step=-5e-6: argparse takes a bare "-5e-6" for an option (it is no plain negative number)
+    "option",
+    [["--duration", "-1"], ["--duration", "0"], ["--step", "0"], ["--step=-5e-6"], ["--step", "nan"]],
+)
+def test_cli_refuses_a_duration_or_step_that_is_not_positive_in_one_sentence(option, spur_pair_path, tmp_path, capsys):
+    for command in ("run", "sweep"):
+        extra = ["--param", "mesh.12.backlash_um", "--values", "0"] if command == "sweep" else []
+        with pytest.raises(SystemExit) as stop:
+            main([command, str(spur_pair_path), *option, *extra, "--out", str(tmp_path / command), "--quiet"])
+        err = capsys.readouterr().err
+        assert stop.value.code == 2 and err.count("\n") == 1, err  # one line: no usage block, no traceback
+        assert f"argument {option[0].split('=')[0]}: expected" in err and "> 0" in err
+        assert not (tmp_path / command).exists()
+
+
+def test_cli_run_too_short_for_one_mesh_cycle_is_one_sentence(spur_pair_path, tmp_path, capsys):
+    # the spur pair's mesh cycle is 0.1 ms: 50 us holds no averaging period
+    assert main(["run", str(spur_pair_path), "--duration", "5e-5", "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    *warned, error = capsys.readouterr().err.splitlines()
+    assert error.startswith(f"fgmbs: {spur_pair_path}: ") and "simulate longer (--duration)" in error
+    assert all(line.startswith("fgmbs: warning: ") for line in warned)  # the short run's warning: one line
+
+
+def test_cli_recording_logs_no_rerun_warning(spur_pair_path, tmp_path):
+    # a home rerun has never seen, so that the check covers fgmbs switching analytics off before rerun starts
+    env = {k: v for k, v in os.environ.items() if not k.startswith("XDG_")}
+    env.update(HOME=str(tmp_path / "home"), RUST_LOG="warn")
+    done = subprocess.run(
+        [sys.executable, "-m", "fgmbs.cli", "run", str(spur_pair_path), "--duration", "0.002", "--quiet"]
+        + ["--out", str(tmp_path / "out"), "--rerun", str(tmp_path / "run.rrd")],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "WARN" not in done.stderr and "time_panel" not in done.stderr, done.stderr  # the blueprint is whole
+    config = json.loads((tmp_path / "home" / ".config" / "rerun" / "analytics.json").read_text())
+    assert config["analytics_enabled"] is False

@@ -120,3 +120,81 @@ def test_unknown_knob_or_study_is_one_sentence_and_nothing_runs(tmp_path, capsys
     assert not (tmp_path / "s").exists()
     assert main(["study", "gearbox_noise", "--out", str(tmp_path / "t"), "--quiet"]) == 2
     assert "unknown study 'gearbox_noise'" in capsys.readouterr().err
+
+
+def sweep_args(model, out, *extra):
+    return ["sweep", str(model), "--duration", "0.004", "--workers", "1", "--quiet", "--out", str(out), *extra]
+
+
+def study_args(name, model, out):
+    return ["study", name, "--model", str(model), "--grid", "reduced", "--workers", "1", "--quiet", "--out", str(out)]
+
+
+def test_sweep_table_and_study_report_take_the_model_s_own_load_sharing_groups(tmp_path, spur_pair_path, capsys):
+    from fgmbs.cli import main
+
+    model = tmp_path / "stage1.toml"
+    model.write_text(spur_pair_path.read_text().replace('name = "I"', 'name = "stage1"'))
+    out = tmp_path / "sweep"
+    assert main(sweep_args(model, out, "--param", "mesh.12.backlash_um", "--values", "0,2")) == 0
+    assert "Omega_stage1 1.0000" in capsys.readouterr().out
+    assert "Omega_stage1" in (out / "table.csv").read_text().splitlines()[0]
+    # the time-history study: its baseline runs, its two backlash knobs do not exist in this model
+    code = main(study_args("time_histories", model, tmp_path / "study"))
+    assert code == 0 and "2 of 3 cases failed" in capsys.readouterr().err  # partial: still a result
+    report = (tmp_path / "study" / "report.md").read_text()
+    assert "Ω_stage1 = 1.000" in report and (tmp_path / "study" / "time_histories" / "time_histories.png").exists()
+
+
+def test_study_whose_every_case_fails_exits_non_zero_and_keeps_its_cases(tmp_path, spur_pair_path, capsys):
+    from fgmbs.cli import main
+
+    out = tmp_path / "study"
+    code = main(study_args("backlash", spur_pair_path, out))
+    err = capsys.readouterr().err
+    assert code == 1 and "study 'backlash': every one of the 4 cases failed" in err and "backlash_stage1_um" in err
+    assert len(list((out / "backlash" / "cases").glob("*.json"))) == 4  # the failures are stored with their errors
+    assert "(no figure: every case failed)" in (out / "report.md").read_text()
+
+
+def test_sweep_whose_every_case_fails_exits_non_zero(tmp_path, spur_pair_path, capsys):
+    from fgmbs.cli import main
+
+    # every case loads (so the sweep starts), then stops: 50 us hold no mesh cycle of the spur pair to average
+    args = sweep_args(spur_pair_path, tmp_path / "s", "--param", "mesh.12.backlash_um", "--values", "0,1")
+    assert main([*args, "--duration", "5e-5"]) == 1
+    assert "every one of the 2 cases failed; the first: " in capsys.readouterr().err
+    assert json.loads((tmp_path / "s" / "table.json").read_text())["cases"][0]["status"] == "failed"
+
+
+@pytest.mark.parametrize(
+    "param, values, expected",
+    [
+        # a two-valued key given one number per case
+        ("bearing.pinion.stiffness_N_per_m", "1e8,2e8", "[[bearing]] #1 key 'stiffness_N_per_m': expected a list of 2"),
+        ("mesh.12.backlash_um", "-1,-2", "[[mesh]] '12' key 'backlash_um': expected a half backlash >= 0, got -1"),
+    ],
+)
+def test_sweep_whose_every_value_is_invalid_is_refused_before_it_runs(
+    param, values, expected, tmp_path, spur_pair_path, capsys
+):
+    from fgmbs.cli import main
+
+    out = tmp_path / "s"
+    assert main(sweep_args(spur_pair_path, out, "--param", param, f"--values={values}")) == 2  # = : "-1" is a value
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{spur_pair_path}: {expected}" in err, err  # the first case's sentence
+    assert not out.exists()
+
+
+def test_sweep_lists_its_invalid_values_first_and_runs_the_others(tmp_path, spur_pair_path, capsys):
+    from fgmbs.cli import main
+
+    out = tmp_path / "s"
+    assert main(sweep_args(spur_pair_path, out, "--param", "mesh.12.backlash_um", "--values", "0,-3,-4")) == 0
+    err = capsys.readouterr().err
+    head, *listed = err.splitlines()[:3]
+    assert head.startswith("fgmbs: 2 of 3 cases have invalid values")
+    assert listed[0].startswith("  mesh.12.backlash_um=-3: ") and "expected a half backlash >= 0" in listed[0]
+    assert "fgmbs: 2 of 3 cases failed" in err
+    assert [c["status"] for c in json.loads((out / "table.json").read_text())["cases"]] == ["ok", "failed", "failed"]

@@ -48,7 +48,7 @@ def test_every_eccentricity_is_a_line_at_its_gears_rotation_frequency(reference)
             e = mesh_error(t, kin, name)
             index = 0 if t.meshes[name].driver == g.name else 1
             assert abs(e.omega[index]) == pytest.approx(kin.speed[g.name], rel=1e-12), (name, g.name)
-            assert abs(e.amplitude[index]) > 0.5 * g.eccentricity * kin.meshes[name].cos_beta, (name, g.name)
+            assert abs(e.amplitude[index]) > 0.5 * g.eccentricity * kin.meshes[name].cos_beta_b, (name, g.name)
 
 
 def test_the_spectrum_of_every_mesh_error_has_a_line_per_eccentric_gear(reference):
@@ -105,7 +105,7 @@ def test_phase_is_unchanged_for_gears_turning_counter_clockwise_in_their_lateral
             a, b = g.lateral_axes
             if abs(a @ g.axis) < 1e-12 and abs(b @ g.axis) < 1e-12 and np.cross(a, b) @ kin.spin[gear] > 0:
                 assert e.phase[index] == pytest.approx(g.eccentricity_phase - k.direction_angle)
-                assert abs(e.amplitude[index]) == pytest.approx(g.eccentricity * k.cos_beta)
+                assert abs(e.amplitude[index]) == pytest.approx(g.eccentricity * k.cos_beta_b)
 
 
 def test_static_state_holds_the_errors_at_t_zero(reference):

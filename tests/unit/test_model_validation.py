@@ -44,7 +44,23 @@ CASES = [
         ["[[mesh]] '46'", "centre distance", "157.719"],
     ),
     ("centre_mm = [-285.0, 0.0, 43.5]", "centre_mm = [-280.0, 0.0, 43.5]", ["[[mesh]] '12'", "285.000 mm"]),
-    ('[[bearing]]\ngear = "O1"', '[[bearing]]\ngear = "O2"', ["'O1'", "0 lateral supports", "no path to ground"]),
+    # a second support for O2 (O1 is left with none): the second support is refused where it is given
+    (
+        '[[bearing]]\ngear = "O1"',
+        '[[bearing]]\ngear = "O2"',
+        ["[[bearing]] #2 key 'gear'", "'O2' already has a lateral support, [[bearing]] #1", "exactly one"],
+    ),
+    ('[[spline]]\ngear = "O4"', '[[spline]]\ngear = "O6"', ["[[spline]] #1 key 'gear'", "'O6' already has"]),
+    # duplicate names: a dict of gears would silently keep only the second O2
+    ('name = "O3"', 'name = "O2"', ["[[gear]] #3 'O2' key 'name'", "already the name of [[gear]] #2"]),
+    ('name = "load"', 'name = "O1"', ["[[rotor]] #2 'O1' key 'name'", "[[gear]] #1", "every body (gear or rotor)"]),
+    ('name = "13"', 'name = "12"', ["[[mesh]] '12' key 'name'", "already the name of [[mesh]] #1"]),
+    ('name = "35"', 'name = "24"', ["[[shaft]] #3 '24' key 'name'", "already the name of [[shaft]] #2"]),
+    ('name = "II_split"', 'name = "II"', ["[[load_sharing]] #3 'II' key 'name'", "[[load_sharing]] #2"]),
+    ('output_body = "load"', 'output_body = "prime_mover"', ["key 'output_body'", "the input body too"]),
+    ('driven = "O2"', 'driven = "O1"', ["[[mesh]] '12' key 'driven'", "a mesh joins two different gears"]),
+    ('b = "O4"', 'b = "O2"', ["[[shaft]] #2 '24' key 'b'", "a shaft joins two different bodies"]),
+    ("[knobs.backlash_all_um]", '[knobs.backlash_all_um]\nmode = "add"', ["[knobs.backlash_all_um] key 'mode'"]),
     (
         "pressure_angle_deg = 20.0\nmass_kg = 12.67",
         "pressure_angle_deg = 60.0\nmass_kg = 12.67",
@@ -53,6 +69,13 @@ CASES = [
     ('kind = "face"', 'kind = "bevel"', ["'kind'", "one of spur, helical, face"]),
     ('pairs = ["12", "13"]', 'pairs = ["12", "14"]', ["'pairs'", "'14'"]),
     ("[operating]", "[operation]", ["[operation]", "unknown table"]),
+    ('name = "24"', 'name = ""', ["[[shaft]] #2 '' key 'name'", "expected a name, got an empty text"]),
+    # a pair outside every sub-group has no normaliser of its own (found by tests/unit/test_model_mutations.py)
+    (
+        'sub_groups = [["610", "710"], ["810", "910"]]',
+        'sub_groups = [["610", "710"], ["810"]]',
+        ["[[load_sharing]] 'II' key 'sub_groups'", "each pair once"],
+    ),
 ]
 
 
@@ -127,3 +150,29 @@ def test_cli_console_script_exits_non_zero(tmp_path):
     )
     assert result.returncode == 2
     assert "cannot be read" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_a_gear_without_support_is_reported(tmp_path, spur_pair_path):
+    text = spur_pair_path.read_text()
+    support = text[text.index('[[bearing]]\ngear = "gear"') : text.index("[[load_sharing]]")]
+    path = tmp_path / "unsupported.toml"
+    path.write_text(text.replace(support, ""))
+    with pytest.raises(ModelError, match=r"\[\[gear\]\] 'gear': has no lateral support; give it one \[\[bearing\]\]"):
+        load_model(path)
+
+
+def test_zero_power_with_ltca_is_refused_before_the_ltca(tmp_path, reference_model_path, capfd):
+    # an LTCA at zero load used to print LAPACK's DLASCL complaint and fail with "SVD did not converge"
+    with pytest.raises(ModelError) as err:
+        load_model(reference_model_path, {"operating.input_power_W": 0.0})
+    message = str(err.value)
+    assert "[operating] key 'input_power_W': expected a positive power, got 0" in message
+    assert "no load sharing" in message and "[[mesh]] '12'" in message and "\n" not in message
+    out, errout = capfd.readouterr()
+    assert out == errout == "", "nothing (no LAPACK noise) is printed before the error"
+
+
+def test_zero_power_runs_unloaded_with_a_given_stiffness(spur_pair_path):
+    # the validation rattle and free-vibration runs need it: a constant stiffness needs no load
+    t = load_model(spur_pair_path, {"operating.input_power_W": 0.0})
+    assert t.operating.input_torque == 0.0

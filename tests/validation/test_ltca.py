@@ -134,9 +134,12 @@ def test_reference_machine_against_the_paper_and_iso(reference_model_path):
     lies within 10 % of the middle of the paper's range (measured -6.5 %) and the
     curve overlaps the range. Stage II: the paper's ranges (3.77e6-4.78e6 and
     6.17e6-6.68e6 N/mm, 34-61 N/(mm um) over 110 mm) are 1.8-2.6 times what
-    steel teeth of this geometry give; the LTCA agrees with ISO 6336-1's
-    c_gamma_alpha b (normal module, virtual tooth numbers) within 25 %
-    (measured +18 % and +4 %), so the model follows the physics, not the figure."""
+    steel teeth of this geometry give; the LTCA's c_gamma (its mean stiffness in
+    the transverse plane, k cos^2(beta_b), per mm of face: the plane of ISO's
+    stiffness) agrees with ISO 6336-1's c_gamma_alpha (normal module, virtual
+    tooth numbers) within 10 % as the spur pairs do (measured +6.8 % and -5.7 %),
+    so the model follows the physics, not the figure. Along the tooth normal the
+    stiffness is 1 / cos^2(beta_b) = 1.092 times larger (+17 % and +3 % against ISO)."""
     t = load_model(reference_model_path)
     ranges = t.paper_reference["stiffness_range_N_per_mm"]
     kin = kinematics(t)
@@ -150,9 +153,8 @@ def test_reference_machine_against_the_paper_and_iso(reference_model_path):
         pinion, gear = t.gears[m.driver], t.gears[m.driven]
         c_single = iso_single_pair_stiffness(pinion.teeth, gear.teeth, pinion.helix_angle)
         c_gamma = c_single * (0.75 * results[name].profile_contact_ratio + 0.25)
-        iso_N_per_mm = c_gamma * pinion.face_width * 1e6  # [N/(mm um)] x [mm] -> [N/mm]
+        assert results[name].c_gamma / 1e9 == pytest.approx(c_gamma, rel=0.10)  # [N/m^2] -> [N/(mm um)]
         k = results[name].stiffness / 1e3
-        assert k.mean() == pytest.approx(iso_N_per_mm, rel=0.25)
         assert k.max() < ranges[name][0]  # below the paper's whole range
         assert kin.nominal_force[name] > 0
 

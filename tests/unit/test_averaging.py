@@ -1,0 +1,118 @@
+"""Run length and tolerance-driven averaging (fgmbs.solve.plan, fgmbs.pipeline):
+the floor of the averaging window, and the stopping rule of --tolerance on a
+stream of period means whose scatter is known exactly."""
+
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from fgmbs.model import load_model
+from fgmbs.physics.assembly import assemble
+from fgmbs.pipeline import average_to_tolerance, periods_for
+from fgmbs.results import Results
+from fgmbs.solve import RunLengthWarning, plan
+
+MODELS = Path(__file__).parents[2] / "models"
+
+
+class AlternatingStream:
+    """A stand-in for fgmbs.solve.Simulation whose mesh force has period means
+    alternating F_nom (1 + sigma), F_nom (1 - sigma): its per-period scatter is
+    sigma exactly (population standard deviation), with no transient."""
+
+    samples_per_period = 8
+
+    def __init__(self, asm, sigma, periods):
+        self.asm, self.sigma = asm, sigma
+        period = 1.0 / asm.kin.meshes["12"].mesh_frequency
+        self.plan = SimpleNamespace(transient=0.0, period=period)
+        self.periods = periods
+        self.advanced_to = []
+
+    def advance(self, end):
+        self.periods = round(end / self.plan.period)
+        self.advanced_to.append(self.periods)
+
+    def results(self):
+        m = self.samples_per_period
+        k = np.arange(self.periods * m + 1) // m  # the last sample opens the next period
+        time = np.arange(len(k)) * self.plan.period / m
+        force = self.asm.kin.nominal_force["12"] * (1 + self.sigma * np.where(k % 2, -1.0, 1.0))
+        return Results(time, {"mesh_force.12": force}, {"transient_s": 0.0})
+
+
+def test_tolerance_stops_within_one_period_of_the_count_the_scatter_implies():
+    # SE_n = sigma / sqrt(n): below the tolerance from n = (sigma / tolerance)^2 on; the sample scatter of
+    # n alternating values is sigma sqrt(n / (n - 1)), which crosses the tolerance at 101 for n* = 100
+    asm = assemble(load_model(MODELS / "spur_pair.toml"))
+    sigma, tolerance = 0.01, 0.001
+    stream = AlternatingStream(asm, sigma, periods=20)
+    precision = average_to_tolerance(stream, tolerance, max_duration=1000 * stream.plan.period)
+    expected = (sigma / tolerance) ** 2
+    assert precision.met and precision.standard_error < tolerance
+    assert abs(precision.periods - expected) <= 1, (precision.periods, stream.advanced_to)
+    assert stream.advanced_to == sorted(stream.advanced_to)  # whole periods, never going back
+
+
+def test_tolerance_not_reached_within_max_duration_says_so():
+    asm = assemble(load_model(MODELS / "spur_pair.toml"))
+    stream = AlternatingStream(asm, 0.01, periods=20)
+    precision = average_to_tolerance(stream, 0.001, max_duration=50 * stream.plan.period)
+    assert not precision.met and precision.periods == 50
+    assert precision.standard_error == pytest.approx(0.01 / np.sqrt(49), rel=1e-9)  # 50 alternating values
+
+
+def test_periods_for_inverts_the_standard_error_of_the_mean():
+    # scatter 0.05 from SE 0.01 over 25 periods: (0.05 / 0.002)^2 = 625 periods reach SE 0.002, 626 pass below it
+    assert periods_for(0.01, 25, 0.002) == 626
+
+
+def test_default_run_covers_the_floor_and_a_short_duration_warns():
+    asm = assemble(load_model(MODELS / "spur_pair.toml", {"solver.averaging_turns": 1}))
+    run = plan(asm)
+    # no eccentricity: the averaging unit is the mesh cycle, and 20 of them are the floor (modal.MIN_MESH_CYCLES)
+    assert run.period == pytest.approx(1e-4) and run.periods == 20 and run.floor_periods == 20
+    assert run.steps * run.step >= run.transient + 20 * run.period
+    with pytest.warns(RunLengthWarning, match=r"averages 2 × 0.0001 s \(mesh cycle 12\).*at least 0.002 s"):
+        plan(asm, duration=2e-4)
+
+
+def test_the_floor_covers_a_turn_of_every_eccentric_gear():
+    asm = assemble(load_model(MODELS / "spur_pair.toml", {"gear.pinion.eccentricity_um": 5.0}))
+    run = plan(asm)
+    # the pinion's turn (20 mesh cycles, 2 ms) is the slowest excitation; two of them give a standard error
+    assert run.period == pytest.approx(2e-3) and run.period_label == "turn of pinion" and run.periods == 2
+
+
+@pytest.mark.parametrize("duration", [-1.0, 0.0, float("nan")])
+def test_a_non_positive_duration_is_one_sentence(duration):
+    asm = assemble(load_model(MODELS / "spur_pair.toml"))
+    with pytest.raises(ValueError, match=r"spur_pair.toml: --duration .*expected a positive time"):
+        plan(asm, duration=duration)
+
+
+def test_cli_tolerance_reports_the_standard_error_reached(tmp_path, capsys):
+    import json
+
+    from fgmbs.cli import main
+
+    # an undamped spur pair with a pinion eccentricity: the per-turn means scatter (the free vibration of the
+    # start never decays), so 1e-6 is out of reach within 12 turns and the run must say so
+    args = ["run", str(MODELS / "spur_pair.toml"), "--set", "gear.pinion.eccentricity_um=5", "--quiet"]
+    args += ["--out", str(tmp_path / "r"), "--json", str(tmp_path / "s.json")]
+    assert main([*args, "--tolerance", "1e-6", "--max-duration", "0.024"]) == 0
+    precision = json.loads((tmp_path / "s.json").read_text())["precision"]
+    assert not precision["met"] and precision["periods"] == 12  # 0.024 s / the pinion's 2 ms turn
+    assert "standard error ≤ 1e-06 NOT reached within 0.024 s" in capsys.readouterr().out
+    assert main([*args, "--tolerance", "0.05"]) == 0
+    precision = json.loads((tmp_path / "s.json").read_text())["precision"]
+    assert precision["met"] and precision["standard_error"] < 0.05 and precision["periods"] == 2  # the floor
+
+
+def test_a_max_duration_shorter_than_the_planned_run_is_one_sentence(capsys):
+    from fgmbs.cli import main
+
+    assert main(["run", str(MODELS / "spur_pair.toml"), "--tolerance", "0.01", "--max-duration", "1e-4"]) == 2
+    assert "is shorter than the planned run of 0.002 s; give a longer one" in capsys.readouterr().err
