@@ -200,6 +200,8 @@ class Simulation:
         inv_m = np.linalg.inv(m)
         lam = np.abs(np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-inv_m @ k, -inv_m @ d]]))).max()
         stable = modal.STEP_SAFETY * modal.RK4_STABILITY / lam
+        # |lambda| of a lightly damped mode is its angular frequency
+        self.plan = replace(self.plan, highest_frequency=max(self.plan.highest_frequency, lam / (2 * np.pi)))
         p = self.plan
         if stable < p.step and p.step_reason != "given":
             self.plan = replace(
@@ -207,7 +209,6 @@ class Simulation:
                 step=stable,
                 step_reason=f"RK4 stability of the fastest mode with the added bodies (|lambda| = {lam:.3g} 1/s)",
                 stable_step=stable,
-                highest_frequency=max(p.highest_frequency, lam / (2 * np.pi)),
                 steps=int(np.ceil(p.duration / stable - 1e-6)),
             )
 

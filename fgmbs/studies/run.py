@@ -12,7 +12,7 @@ from fgmbs.studies.cases import Case
 from fgmbs.studies.catalogue import REDUCED_DURATION, REDUCED_RUN, STUDIES, Study, reduced
 from fgmbs.studies.execute import run_sweep
 from fgmbs.studies.store import Store
-from fgmbs.studies.table import coefficient_keys, write_tables
+from fgmbs.studies.table import coefficient_keys, standard_errors, write_tables
 
 
 def run_study(
@@ -125,17 +125,20 @@ def _reading(study: Study, sweeps) -> str:
         parts = []
         for key in coefficient_keys(ok):
             values = np.array([r["dlsc"].get(key, np.nan) for r in ok])
+            errors = np.array([standard_errors(r["dlsc"]).get(key, np.nan) for r in ok])
+            name = key.replace("Omega_", "Ω_")
             if len(ok) == 1:
-                parts.append(f"{key.replace('Omega_', 'Ω_')} = {values[0]:.3f}")
+                parts.append(f"{name} = {_with_error(values[0], errors[0])}")
                 continue
             x = [r["params"][sweep.knob] for r in ok]
-            name = key.replace("Omega_", "Ω_")
+            ends = f"{_with_error(values[0], errors[0])} to {_with_error(values[-1], errors[-1])}"
             peak = f"max {values.max():.3f} at {x[int(values.argmax())]:g}"
-            if abs(values[-1] - values[0]) <= 0.005:  # below the per-case spread: no trend to name
-                parts.append(f"{name} stays near {values.mean():.3f} ({values[0]:.3f} → {values[-1]:.3f}, {peak})")
+            # a change within two standard errors of the difference of the end points is no trend to name
+            if abs(values[-1] - values[0]) <= 2 * np.hypot(errors[0], errors[-1]):
+                parts.append(f"{name} stays within its scatter, {ends} ({peak})")
             else:
                 trend = "rises" if values[-1] > values[0] else "falls"
-                parts.append(f"{name} {trend} from {values[0]:.3f} to {values[-1]:.3f} ({peak})")
+                parts.append(f"{name} {trend} from {ends} ({peak})")
         if study.name == "spline_clearance":
             for gear in ok[-1]["spline_radius"]:
                 r = [row["spline_radius"][gear]["max_um"] for row in ok]
@@ -146,6 +149,10 @@ def _reading(study: Study, sweeps) -> str:
         )
         lines.append(f"{sweep.label}: " + "; ".join(parts) + (f"; {failed} case(s) failed" if failed else "") + ".")
     return "\n".join(f"- {line}" for line in lines)
+
+
+def _with_error(value: float, error: float) -> str:
+    return f"{value:.3f} ± {error:.3f}" if np.isfinite(error) else f"{value:.3f} (one period: no standard error)"
 
 
 def _stiffness_reading(t) -> str:
