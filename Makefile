@@ -33,6 +33,7 @@ studies: $(BIN)/.installed  ## every study of the paper: figures, tables, result
 
 bench: $(BIN)/.installed  ## speed of the baseline model against the scipy reference, and of the LTCA
 	$(BIN)/python scripts/bench.py
+	$(BIN)/python scripts/profile_step.py
 	$(BIN)/python scripts/bench_ltca.py
 
 model-docs: $(BIN)/.installed  ## regenerate the key reference in models/README.md and the JSON Schema from the loader's schema

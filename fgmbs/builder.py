@@ -64,18 +64,20 @@ def symbolic_periodic_curve(values: np.ndarray, cycles):
     """Piecewise-linear periodic lookup of equally spaced samples at mesh
     position `cycles` (symbolic): a balanced IfThenElse tree, so that only
     log2(n) comparisons are evaluated per call. Same curve as
-    fgmbs.physics.stiffness_curve.periodic_interp."""
+    fgmbs.physics.stiffness_curve.periodic_interp. A compiled expression is
+    evaluated again at every reference, so the comparisons read the position
+    in cycles, and only the chosen segment scales it to samples."""
     n = len(values)
     if n == 1:
         return esym.Real(float(values[0]))
-    s = esym.mod(cycles, 1.0) * float(n)
+    position = esym.mod(cycles, 1.0)
 
     def segment(lo, hi):
         if hi - lo == 1:
             v0, v1 = float(values[lo]), float(values[(lo + 1) % n])
-            return v0 + (v1 - v0) * (s - float(lo))
+            return v0 + (v1 - v0) * (position * float(n) - float(lo))
         mid = (lo + hi) // 2
-        return esym.IfThenElse(s < float(mid), segment(lo, mid), segment(mid, hi))
+        return esym.IfThenElse(position < mid / n, segment(lo, mid), segment(mid, hi))
 
     return segment(0, n)
 
@@ -89,12 +91,15 @@ def _mesh_law(asm: Assembly, name: str, q, q_t):
     err = asm.mesh_error[name]
     values, frequency, phase = mesh.stiffness.values, kin.mesh_frequency, asm.mesh_phase[name]
 
+    # every node of a compiled expression costs at each evaluation: zero coefficients are left out
+    used = [(c, k) for k, c in enumerate(coefficients) if c != 0.0]
+
     def law(mbs, t, itemNumber, q_unsized, q_t_unsized):
-        x = sum(c * q[k] for k, c in enumerate(coefficients)) + err.value(t, SymbolicOps)
-        x_dot = sum(c * q_t[k] for k, c in enumerate(coefficients)) + err.rate(t, SymbolicOps)
+        x = force_laws.terms([c * q[k] for c, k in used] + err.terms(t, SymbolicOps))
+        x_dot = force_laws.terms([c * q_t[k] for c, k in used] + err.rate_terms(t, SymbolicOps))
         stiffness = symbolic_periodic_curve(values, frequency * t + phase)
         force = force_laws.mesh_force(x, x_dot, stiffness, mesh.damping, mesh.backlash, SymbolicOps)
-        return (-force) * esym.Vector(coefficients)  # generalised force -F dx/dq
+        return force * esym.Vector([-c for c in coefficients])  # generalised force -F dx/dq
 
     return law
 

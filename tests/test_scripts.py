@@ -29,6 +29,12 @@ def test_bench_prints_its_figures():
         assert figure in out
 
 
+def test_step_profile_prints_where_a_step_goes():
+    out = script("profile_step.py", "--duration", "0.002", "--repeat", "1")
+    for figure in ("mesh laws", "spline laws", "design floor", "Exudyn alone", "fraction of the design floor"):
+        assert figure in out
+
+
 def test_ltca_bench_prints_its_figures():
     out = script("bench_ltca.py")
     for figure in ("every pair computed on its own", "from scratch", "from the cache", "10 pairs"):

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fgmbs.physics.force_laws import NumpyOps
+from fgmbs.physics.force_laws import NumpyOps, terms
 from fgmbs.physics.kinematics import gear_frame
 
 
@@ -20,13 +20,22 @@ class ErrorExcitation:
     omega: tuple[float, ...]  # [rad/s]
     phase: tuple[float, ...]  # [rad]
 
+    def terms(self, t, ops=NumpyOps) -> list:
+        """The non-zero terms of e(t) [m] (a compiled expression pays for every term, zero or not)."""
+        lines = [a * ops.cos(w * t + p) for a, w, p in zip(self.amplitude, self.omega, self.phase) if a != 0.0]
+        return ([self.constant] if self.constant != 0.0 else []) + lines
+
+    def rate_terms(self, t, ops=NumpyOps) -> list:
+        """The non-zero terms of de/dt [m/s]."""
+        return [-a * w * ops.sin(w * t + p) for a, w, p in zip(self.amplitude, self.omega, self.phase) if a != 0.0]
+
     def value(self, t, ops=NumpyOps):
         """e(t) [m]"""
-        return self.constant + sum(a * ops.cos(w * t + p) for a, w, p in zip(self.amplitude, self.omega, self.phase))
+        return terms(self.terms(t, ops))
 
     def rate(self, t, ops=NumpyOps):
         """de/dt [m/s]"""
-        return sum(-a * w * ops.sin(w * t + p) for a, w, p in zip(self.amplitude, self.omega, self.phase))
+        return terms(self.rate_terms(t, ops))
 
 
 def mesh_error(transmission, kinematics, mesh_name: str) -> ErrorExcitation:

@@ -30,6 +30,17 @@ class NumpyOps:
         return x
 
 
+def terms(parts: list):
+    """Sum of a list of numbers or expressions (0.0 for none), without the leading 0 + of Python's
+    sum: every node of a compiled expression costs at each evaluation."""
+    if not parts:
+        return 0.0
+    out = parts[0]
+    for part in parts[1:]:
+        out = out + part
+    return out
+
+
 def dead_zone(x, b, ops=NumpyOps):
     """f(x, b) = x - b (x > b); 0 (|x| <= b); x + b (x < -b): the backlash and
     clearance function of spec section 3 [m]."""
@@ -46,9 +57,10 @@ def mesh_force(x, v, k, c, b, ops=NumpyOps):
     damper acts only in contact and the teeth can only push, so the force keeps
     the sign of the flank in contact (drive flank x > b: F >= 0, coast flank
     x < -b: F <= 0) and is zero across the gap."""
-    force = k * dead_zone(x, b, ops) + c * v
-    drive = ops.maximum(force, 0.0)
-    coast = ops.minimum(force, 0.0)
+    # f(x, b) is x - b on the drive flank and x + b on the coast flank: written per branch, the compiled
+    # backend (which evaluates one branch, and an expression again at every reference) reads x twice, not four times
+    drive = ops.maximum(k * (x - b) + c * v, 0.0)
+    coast = ops.minimum(k * (x + b) + c * v, 0.0)
     return ops.where(x > b, drive, ops.where(x < -b, coast, ops.const(0.0)))
 
 
@@ -105,16 +117,32 @@ def spline_support(x, y, vx, vy, px, py, law: SplineLaw, ops=NumpyOps):
     Damping: c_w on the bending rate v - p', c_m on the sliding rate p', c_w
     on R' against the stop. Without friction (tau_0 = 0) the pinion floats
     freely up to the stop."""
+    # Written so that each branch holds only what its state needs (ops.where evaluates one branch in the
+    # compiled backend, and a compiled expression is evaluated again at every reference): sticking off the
+    # stop, the common state, is k_w e + c_w v, without a square root. The same law as the closed form
+    # min(k_w |e|, tau_0 F_N) e/|e|, p' = [|e| >= S1] max(e.v, 0) e/|e|^2, since |e| >= S1 <=> k_w |e| >= tau_0 F_N.
     ex, ey = x - px, y - py
-    bend = ops.sqrt(ex * ex + ey * ey + NO_DIRECTION * NO_DIRECTION)
-    held = ops.minimum(law.stiffness * bend, law.friction) / bend
-    outward = ops.maximum(ex * vx + ey * vy, 0.0) / bend
-    slip = ops.where(bend >= law.stick_limit, outward / bend, ops.const(0.0))
-    dpx, dpy = slip * ex, slip * ey
-    r = ops.sqrt(x * x + y * y + NO_DIRECTION * NO_DIRECTION)
-    beyond = r - law.clearance - law.stick_limit
-    engaged = ops.minimum(ops.maximum(beyond / law.stop_width, 0.0), 1.0)
-    stop = law.stiffness * smooth_ramp(beyond, law.stop_width, ops) / r
-    fx = -(held * ex + stop * x) - law.damping_x * (vx - dpx + engaged * vx) - law.friction_damping * dpx
-    fy = -(held * ey + stop * y) - law.damping_y * (vy - dpy + engaged * vy) - law.friction_damping * dpy
+    bend2 = ex * ex + ey * ey + NO_DIRECTION * NO_DIRECTION
+    sliding = bend2 >= law.stick_limit * law.stick_limit
+    r2 = x * x + y * y + NO_DIRECTION * NO_DIRECTION
+    reach = law.clearance + law.stick_limit
+    at_stop = r2 > reach * reach
+    zero = ops.const(0.0)
+
+    def slip_rate(e):  # p' along one coordinate while sliding
+        return ops.maximum(ex * vx + ey * vy, 0.0) * e / bend2
+
+    def support(e, u, v, damping):  # spline force along one coordinate: e bending, u displacement, v velocity
+        stuck = -law.stiffness * e - damping * v
+        slid = -law.friction * e / ops.sqrt(bend2) - damping * v + (damping - law.friction_damping) * slip_rate(e)
+        r = ops.sqrt(r2)
+        beyond = r - reach
+        engaged = ops.minimum(beyond / law.stop_width, 1.0)
+        stop = law.stiffness * smooth_ramp(beyond, law.stop_width, ops) * u / r + damping * engaged * v
+        return ops.where(sliding, slid, stuck) - ops.where(at_stop, stop, zero)
+
+    fx = support(ex, x, vx, law.damping_x)
+    fy = support(ey, y, vy, law.damping_y)
+    dpx = ops.where(sliding, slip_rate(ex), zero)
+    dpy = ops.where(sliding, slip_rate(ey), zero)
     return fx, fy, dpx, dpy

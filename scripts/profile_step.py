@@ -1,0 +1,146 @@
+"""Where an RK44 step of the reference machine goes (run on demand: `make bench`).
+
+Integrates the baseline model for a short span in variants that each remove
+or replace one part of the Exudyn system, and prints the time per step of
+each and what the part costs:
+- the pre-step monitor (fgmbs.solve's divergence check and progress bar) and
+  the sensors (written every step);
+- each element kind's force law (meshes, splines: symbolic ObjectGenericODE2
+  functions; bearings with clearance: symbolic spring-damper functions),
+  replaced by a trivial symbolic law of the same element: what remains is
+  the fixed price of calling a symbolic user function of that element;
+- the floor of this design: every law trivial, every element kept; and
+  Exudyn's own step: every user function removed (the meshes and splines left
+  as inert elements, the bearings built-in linear connectors).
+The variants are not physical models: they show cost, not motion."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import exudyn as exu
+import numpy as np
+
+from fgmbs.builder import _sized_force_function, build
+from fgmbs.model import load_model
+from fgmbs.physics.assembly import assemble
+from fgmbs.solve import plan
+
+MODEL = Path(__file__).resolve().parents[1] / "models" / "fgdpsts.toml"
+esym = exu.symbolic
+
+
+def elements(mbs) -> dict[str, list[int]]:
+    """Object indices of the user-function elements by kind."""
+    out = {"mesh": [], "spline": [], "bearing": []}
+    for i in range(mbs.systemData.NumberOfObjects()):
+        item = mbs.GetObject(i)
+        if item["objectType"] == "GenericODE2":
+            out["mesh" if item["name"].startswith("mesh ") else "spline"].append(i)
+        elif item["objectType"] == "ConnectorCoordinateSpringDamper" and item["springForceUserFunction"] != 0:
+            out["bearing"].append(i)
+    return out
+
+
+def trivial(model, kinds, keep: list) -> None:
+    """Give the elements of `kinds` a one-term symbolic law of the same size."""
+    mbs = model.mbs
+    for kind in kinds:
+        for i in elements(mbs)[kind]:
+            if kind == "bearing":
+                mbs.SetObjectParameter(i, "springForceUserFunction", 0)  # the built-in linear connector
+                continue
+            size = 6 if kind == "mesh" else 5
+            keep.append(_sized_force_function(mbs, exu.ObjectIndex(i), one_term(size), size))
+
+
+def one_term(size: int):
+    """A law of one symbolic term on the first coordinate, zero on the others."""
+
+    def make(q, q_t):
+        return lambda mbs, t, item, q_unsized, q_t_unsized: esym.Vector([-1e6 * q[0]] + [esym.Real(0.0)] * (size - 1))
+
+    return make
+
+
+def removed(model, kinds, keep: list) -> None:
+    mbs = model.mbs
+    for kind in kinds:
+        for i in elements(mbs)[kind]:
+            mbs.SetObjectParameter(i, "springForceUserFunction" if kind == "bearing" else "forceUserFunction", 0)
+
+
+def per_step(t, duration: float, variant=None, monitor: bool = True, write_every: int = 1, repeat: int = 3) -> float:
+    """Best wall time per RK44 step [s] of `repeat` runs."""
+    asm = assemble(t)
+    h = plan(asm).step
+    steps = int(duration / h)
+    best = np.inf
+    for _ in range(repeat):
+        q0 = asm.static_state()
+        model = build(asm, q0, 0 * q0, asm.initial_slip(q0))
+        keep = []
+        if variant is not None:
+            variant(model, keep)
+            model.mbs.Assemble()
+        if monitor:
+            model.mbs.SetPreStepUserFunction(lambda mbs_, time_now: True)
+        s = exu.SimulationSettings()
+        s.timeIntegration.numberOfSteps = steps
+        s.timeIntegration.endTime = steps * h
+        s.timeIntegration.verboseMode = 0
+        s.timeIntegration.explicit.computeEndOfStepAccelerations = False
+        s.timeIntegration.automaticStepSize = False
+        s.solution.file.write = False
+        s.solution.sensors.writePeriod = h * write_every * (1 - 1e-9)
+        exu.config.printToConsole = False
+        started = time.perf_counter()
+        model.mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.RK44)
+        best = min(best, (time.perf_counter() - started) / steps)
+        exu.config.printToConsole = True
+    return best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=0.1, help="simulated time per variant [s]")
+    parser.add_argument("--repeat", type=int, default=5, help="runs per variant (the best counts)")
+    args = parser.parse_args()
+    t = load_model(MODEL)
+    run = lambda **kw: per_step(t, args.duration, repeat=args.repeat, **kw)
+    full = run()
+    rows = [
+        ("pre-step monitor (divergence check, progress)", full - run(monitor=False)),
+        ("sensors, every step", full - run(write_every=10**6)),
+    ]
+    labels = {
+        "mesh": "mesh laws beyond a one-term symbolic law",
+        "spline": "spline laws beyond a one-term symbolic law",
+        "bearing": "bearing clearance laws beyond built-in linear ones",
+    }
+    for kind, label in labels.items():
+        rows.append((label, full - run(variant=lambda m, k, kind=kind: trivial(m, [kind], k))))
+    floor = run(variant=lambda m, k: trivial(m, ["mesh", "spline", "bearing"], k), monitor=False)
+    bare = run(variant=lambda m, k: removed(m, ["mesh", "spline", "bearing"], k), monitor=False)
+    counts = {kind: len(items) for kind, items in elements(build_once(t).mbs).items()}
+    print(f"model {t.name}: {counts} user-function elements; {args.duration} s per variant, best of {args.repeat}")
+    print(f"{'full model':<52} {full * 1e6:7.1f} us/step  {1 / full:8,.0f} steps/s")
+    for label, cost in rows:
+        print(f"  {label:<50} {cost * 1e6:7.1f} us/step  {cost / full:6.1%}")
+    print(
+        f"{'every law trivial, every element kept (design floor)':<52} {floor * 1e6:7.1f} us/step  {1 / floor:8,.0f} steps/s"
+    )
+    print(f"{'every user function removed (Exudyn alone)':<52} {bare * 1e6:7.1f} us/step  {1 / bare:8,.0f} steps/s")
+    print(f"fraction of the design floor reached: {floor / full:.0%}")
+
+
+def build_once(t):
+    asm = assemble(t)
+    q0 = asm.static_state()
+    return build(asm, q0, 0 * q0, asm.initial_slip(q0))
+
+
+if __name__ == "__main__":
+    main()
