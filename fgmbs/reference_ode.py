@@ -55,3 +55,153 @@ def simulate_reference(
         "rhs_evaluations": int(sol.nfev),
     }
     return Results(sol.t, {"q": q, "v": v, "slip": slip, **element_series(asm, sol.t, q, v, slip)}, info)
+
+
+def simulate_compiled(t: Transmission, duration: float | None = None) -> Results:
+    """The same equations, compiled with numba and integrated by the classical
+    fixed-step RK4 at fgmbs's step: the speed floor of `make bench` (what the
+    model costs without a multibody engine). Same start and sampling as
+    fgmbs.solve.simulate; numba is a test dependency, imported here."""
+    asm = assemble(t)
+    run = plan(asm, duration)
+    rhs, args = _compiled_rhs(asm)
+    integrate = _compiled_rk4(rhs)
+    q0 = asm.static_state()
+    y0 = np.concatenate([q0, np.zeros(asm.n), asm.initial_slip(q0)])
+    integrate(y0, run.step, 2, *args)  # compile outside the timing
+    started = clock.perf_counter()
+    y = integrate(y0, run.step, run.steps, *args)
+    wall = clock.perf_counter() - started
+    n, time = asm.n, np.arange(run.steps + 1) * run.step
+    q, v, slip = y[:, :n], y[:, n : 2 * n], y[:, 2 * n :]
+    info = {
+        "model": t.name,
+        "source": t.source,
+        "content_hash": t.content_hash,
+        "solver": "RK4 (numba)",
+        "duration_s": float(time[-1]),
+        "step_s": run.step,
+        "steps": run.steps,
+        "wall_s": wall,
+        "transient_s": run.transient,
+        "dof_names": asm.dof_names,
+        "steps_per_s": run.steps / wall,
+    }
+    return Results(time, {"q": q, "v": v, "slip": slip, **element_series(asm, time, q, v, slip)}, info)
+
+
+def _compiled_rhs(asm):
+    """A numba right-hand side y' = f(t, y) of the assembly's equations (meshes,
+    bearings, splines, shafts, loads) and the arrays it reads."""
+    import numba
+
+    tr = asm.transmission
+    constant, amplitude, omega, phase = asm._error
+    curves = [tr.meshes[n].stiffness.values for n in asm.mesh_names]
+    table = np.zeros((len(curves), max(len(c) for c in curves)))
+    for j, c in enumerate(curves):
+        table[j, : len(c)] = c
+    laws = list(asm.spline_params.values())
+    args = (
+        asm.mesh_matrix,
+        constant,
+        amplitude,
+        omega,
+        phase,
+        table,
+        np.array([len(c) for c in curves]),
+        *asm._mesh_cycle,
+        *asm._mesh_law,
+        asm.bearing_index,
+        *asm._bearing_law,
+        np.array([asm.start[g] for g in asm.spline_params], dtype=np.int64),
+        np.array([[getattr(law, f) for f in law._fields] for law in laws]).reshape(len(laws), 8),
+        asm._shaft_stiffness,
+        asm._shaft_damping,
+        asm.load,
+        1.0 / asm.mass,
+    )
+    tiny = 1e-30  # force_laws.NO_DIRECTION squared
+
+    @numba.njit(cache=False)
+    def rhs(
+        time, y, mm, ec, ea, ew, ep, table, count, freq, cphase, cdamp, back, bi, bk, bc, bb, si, sl, ks, cs, load, im
+    ):
+        n = mm.shape[1]
+        q, v = y[:n], y[n : 2 * n]
+        f = load - ks @ q - cs @ v
+        for j in range(mm.shape[0]):
+            x, xd = ec[j], 0.0
+            for k in range(n):
+                x += mm[j, k] * q[k]
+                xd += mm[j, k] * v[k]
+            for k in range(ea.shape[1]):
+                x += ea[j, k] * np.cos(ew[j, k] * time + ep[j, k])
+                xd -= ea[j, k] * ew[j, k] * np.sin(ew[j, k] * time + ep[j, k])
+            m = count[j]
+            s = ((freq[j] * time + cphase[j]) % 1.0) * m
+            i = int(np.floor(s)) % m
+            stiffness = table[j, i] + (table[j, (i + 1) % m] - table[j, i]) * (s - np.floor(s))
+            if x > back[j]:
+                force = max(stiffness * (x - back[j]) + cdamp[j] * xd, 0.0)
+            elif x < -back[j]:
+                force = min(stiffness * (x + back[j]) + cdamp[j] * xd, 0.0)
+            else:
+                force = 0.0
+            for k in range(n):
+                f[k] -= force * mm[j, k]
+        for k in range(len(bi)):
+            u = q[bi[k]]
+            f[bi[k]] -= bk[k] * (u - max(min(u, bb[k]), -bb[k])) + bc[k] * v[bi[k]]
+        rate = np.zeros(2 * len(si))
+        for k in range(len(si)):
+            stiff, cx, cy, s1, s2, friction, cm, width = sl[k]
+            a, b = si[k], si[k] + 1
+            ex, ey = q[a] - y[2 * n + 2 * k], q[b] - y[2 * n + 2 * k + 1]
+            bend2 = ex * ex + ey * ey + tiny
+            if bend2 >= s1 * s1:
+                outward = max(ex * v[a] + ey * v[b], 0.0) / bend2
+                rate[2 * k], rate[2 * k + 1] = outward * ex, outward * ey
+                held_x, held_y = friction * ex / np.sqrt(bend2), friction * ey / np.sqrt(bend2)
+            else:
+                held_x, held_y = stiff * ex, stiff * ey
+            fx = -held_x - cx * v[a] + (cx - cm) * rate[2 * k]
+            fy = -held_y - cy * v[b] + (cy - cm) * rate[2 * k + 1]
+            r2 = q[a] * q[a] + q[b] * q[b] + tiny
+            if r2 > (s2 + s1) ** 2:
+                r = np.sqrt(r2)
+                beyond = r - s2 - s1
+                u = min(beyond / width, 1.0)
+                ramp = 0.5 * width * u * u + max(beyond - width, 0.0)
+                fx -= stiff * ramp * q[a] / r + cx * u * v[a]
+                fy -= stiff * ramp * q[b] / r + cy * u * v[b]
+            f[a] += fx
+            f[b] += fy
+        out = np.empty_like(y)
+        out[:n] = v
+        out[n : 2 * n] = f * im
+        out[2 * n :] = rate
+        return out
+
+    return rhs, args
+
+
+def _compiled_rk4(rhs):
+    import numba
+
+    @numba.njit(cache=False)
+    def integrate(y0, h, steps, *args):
+        out = np.empty((steps + 1, len(y0)))
+        out[0] = y0
+        y = y0.copy()
+        for i in range(steps):
+            time = i * h
+            k1 = rhs(time, y, *args)
+            k2 = rhs(time + 0.5 * h, y + 0.5 * h * k1, *args)
+            k3 = rhs(time + 0.5 * h, y + 0.5 * h * k2, *args)
+            k4 = rhs(time + h, y + h * k3, *args)
+            y = y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            out[i + 1] = y
+        return out
+
+    return integrate

@@ -4,30 +4,39 @@ Prints steps per second and simulated seconds per wall second of the Exudyn
 model (median of repeated runs), the cost of each phase of a run, and the
 ratio to the scipy solve_ivp integration of the same equations
 (fgmbs.reference_ode, RK45, rtol 1e-8, atol 1e-12), timed on a shorter span
-and scaled per simulated second."""
+and scaled per simulated second, the ratio per step to a compiled floor (the
+same equations in numba with the same RK4 and step,
+fgmbs.reference_ode.simulate_compiled), and the cost of one study case
+averaged to a stated standard error (the reference case with --tolerance)."""
 
 from __future__ import annotations
 
 import argparse
 import statistics
 import time
+import warnings
 from pathlib import Path
 
 from fgmbs.builder import build
 from fgmbs.model import load_model
 from fgmbs.physics.assembly import assemble
+from fgmbs.pipeline import run
 from fgmbs.postprocess import element_series
-from fgmbs.reference_ode import simulate_reference
-from fgmbs.solve import simulate
+from fgmbs.reference_ode import simulate_compiled, simulate_reference
+from fgmbs.solve import RunLengthWarning, simulate
 
 MODEL = Path(__file__).resolve().parents[1] / "models" / "fgdpsts.toml"
 
 
 def main() -> None:
+    # the bench times short runs on purpose: their averaging windows do not matter here
+    warnings.simplefilter("ignore", RunLengthWarning)
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=0.5, help="simulated time of the Exudyn runs [s]")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--scipy-duration", type=float, default=0.01, help="simulated time of the scipy run [s]")
+    parser.add_argument("--tolerance", type=float, default=0.01, help="standard error of the study case")
+    parser.add_argument("--turns", type=int, default=2, help="O10 turns the study case starts from (fgmbs study)")
     args = parser.parse_args()
 
     t = load_model(MODEL)
@@ -69,6 +78,19 @@ def main() -> None:
     )
     print(f"  simulated seconds per wall second: {1 / scipy_per_sim_s:.5f}")
     print(f"ratio Exudyn / scipy speed: {scipy_per_sim_s / exudyn_per_sim_s:.1f}x")
+
+    floor = simulate_compiled(t, duration=args.duration)
+    print(f"compiled floor (numba RK4, same equations and step): {floor.info['steps_per_s']:,.0f} steps per second")
+    print(f"  ratio floor / Exudyn per step: {floor.info['steps_per_s'] / statistics.median(rates):.1f}x")
+
+    started = time.perf_counter()
+    case = run(load_model(MODEL, {"solver.averaging_turns": args.turns}), progress=False, tolerance=args.tolerance)
+    p = case.precision
+    print(
+        f"one study case (baseline) to standard error {args.tolerance:g}: {time.perf_counter() - started:.1f} s wall, "
+        f"{p.periods} O10 turns, {case.results.info['duration_s']:.2f} s simulated, largest standard error "
+        f"{p.standard_error:.4f} ({'met' if p.met else 'not met'})"
+    )
 
 
 if __name__ == "__main__":

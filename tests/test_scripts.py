@@ -24,8 +24,27 @@ def script(name, *args, timeout=300):
 
 
 def test_bench_prints_its_figures():
-    out = script("bench.py", "--duration", "0.01", "--repeat", "1", "--scipy-duration", "0.0005")
-    for figure in ("steps per second", "simulated seconds per wall second", "ratio Exudyn / scipy speed"):
+    out = script(
+        "bench.py",
+        "--duration",
+        "0.01",
+        "--repeat",
+        "1",
+        "--scipy-duration",
+        "0.0005",
+        "--turns",
+        "1",
+        "--tolerance",
+        "1",
+    )
+    for figure in (
+        "steps per second",
+        "simulated seconds per wall second",
+        "ratio Exudyn / scipy speed",
+        "compiled floor",
+        "ratio floor / Exudyn per step",
+        "one study case",
+    ):
         assert figure in out
 
 

@@ -175,12 +175,17 @@ def run_studies(names: list[str], model: str | Path, out: str | Path, **options)
     parts = [run_study(STUDIES[n], model, out, **options) for n in selected]
     wall = time.perf_counter() - started
     cpu = sum(p["wall_s"] for p in parts)
+    averaging = (
+        f"each case averaged until every coefficient's standard error is below {options['tolerance']:g}, from "
+        f"{options.get('turns', 2)} turns of the slowest excitation on (whole turns; error bars: one standard error)"
+        if options.get("tolerance")
+        else f"turns of the slowest excitation averaged per case: {options.get('turns', 2)} (in the reference "
+        "machine O10's: the standard error of stage-II means is about ±0.015 at 2 turns, differences below that "
+        "are noise; error bars: one standard error)"
+    )
     header = (
-        f"Grid: {options.get('grid', 'paper')}; turns of the slowest excitation averaged per case: "
-        f"{options.get('turns', 2)} (in the reference machine O10's: the standard error of stage-II means is "
-        "about ±0.015 at 2 turns, differences below that are noise). "
-        f"This run: {wall / 60:.1f} min wall for {cpu / 60:.1f} min of case time (cases run in parallel; "
-        "cases already in the store are not run again)."
+        f"Grid: {options.get('grid', 'paper')}; {averaging}. This run: {wall / 60:.1f} min wall for {cpu / 60:.1f} "
+        "min of case time (cases run in parallel; cases already in the store are not run again)."
     )
     lines = [f"# Studies of {Path(model).name}", "", header, ""]
     for p in parts:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fgmbs.studies.table import coefficient_keys
+from fgmbs.studies.table import coefficient_keys, standard_errors
 
 
 def _pyplot():
@@ -20,8 +20,9 @@ def _pyplot():
 
 
 def plot_sweeps(study, sweeps: list[tuple], path: str | Path) -> Path:
-    """One panel per sweep: every group's coefficient Omega_<group> bold (its global
-    normalisation dashed), every pair's mean thin, against the swept value;
+    """One panel per sweep: every group's coefficient Omega_<group> bold with its
+    standard error as error bars (its global normalisation dashed), every pair's
+    mean thin, against the swept value;
     `sweeps` = [(Sweep, rows)]. Spline studies get a panel of the pinions' R."""
     plt = _pyplot()
     first_ok = [r for r in sweeps[0][1] if r["status"] == "ok"]
@@ -37,7 +38,17 @@ def plot_sweeps(study, sweeps: list[tuple], path: str | Path) -> Path:
         x = np.array([r["params"][sweep.knob] for r in ok]) * study.x_scale
         for i, key in enumerate(coefficient_keys(rows)):
             style = ("--" if key.endswith("_global") else "-") + markers[i % len(markers)]
-            ax.plot(x, [r["dlsc"].get(key, np.nan) for r in ok], style, lw=2, label=key.replace("Omega_", "Ω_"))
+            # error bars: the standard error of each case's per-period means (none where a case averaged one period)
+            errors = [standard_errors(r["dlsc"]).get(key, np.nan) for r in ok]
+            ax.errorbar(
+                x,
+                [r["dlsc"].get(key, np.nan) for r in ok],
+                yerr=np.nan_to_num(errors),
+                fmt=style,
+                lw=2,
+                capsize=3,
+                label=key.replace("Omega_", "Ω_"),
+            )
         for pair in dict.fromkeys(p for r in ok for p in r["dlsc"]["pairs"]):
             ax.plot(x, [r["dlsc"]["pairs"][pair]["mean"] for r in ok], lw=0.7, alpha=0.6, label=f"Ω{pair}")
         failed = [r["params"][sweep.knob] * study.x_scale for r in rows if r["status"] != "ok"]

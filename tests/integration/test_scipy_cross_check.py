@@ -32,3 +32,23 @@ def test_exudyn_and_scipy_give_the_same_load_sharing(reference_model_path):
     for name, nominal in asm.kin.nominal_force.items():
         diff = exudyn[f"mesh_force.{name}"] - scipy[f"mesh_force.{name}"]
         assert np.sqrt(np.mean(diff**2)) < 0.02 * nominal, name
+
+
+def test_the_compiled_floor_integrates_the_same_equations_as_exudyn(reference_model_path):
+    # the bench's speed floor (fgmbs.reference_ode.simulate_compiled: numba right-hand side, classical RK4 at the
+    # same step) must be the same model: the same RK4 steps on the same equations agree to rounding while every mesh
+    # stays in contact (5 um errors), 1e-6 on the coefficients (issue 12); measured 1e-14 over 0.03 s
+    pytest.importorskip("numba")
+    from fgmbs.reference_ode import simulate_compiled
+
+    t = load_model(
+        reference_model_path, {"installation_error_um": 5.0, "eccentricity_error_um": 5.0, "solver.transient_s": 0.002}
+    )
+    asm = assemble(t)
+    exudyn = simulate(t, duration=0.009, progress=False)
+    compiled = simulate_compiled(t, duration=0.009)
+    np.testing.assert_allclose(compiled.time, exudyn.time, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(compiled["q"], exudyn["q"], rtol=0, atol=1e-12)  # [m, rad]
+    a, b = load_sharing(exudyn, asm), load_sharing(compiled, asm)
+    for name in a.pairs:
+        assert b.pairs[name].mean == pytest.approx(a.pairs[name].mean, abs=1e-6), name
