@@ -11,23 +11,14 @@ import json
 import os
 import pickle
 import tempfile
-from dataclasses import asdict
+from dataclasses import asdict, fields
 from pathlib import Path
 
 from fgmbs.model.transmission import Gear, Transmission
 from fgmbs.physics import ltca
 
-_GEAR_FIELDS = (
-    "kind",
-    "teeth",
-    "module",
-    "face_width",
-    "pressure_angle",
-    "helix_angle",
-    "youngs_modulus",
-    "poisson_ratio",
-    "inner_radius",
-)
+# every field of a gear that its teeth depend on (all but those marked BODY)
+_GEAR_FIELDS = tuple(f.name for f in fields(Gear) if f.metadata.get("teeth", True))
 _memory: dict[str, ltca.PairStiffness] = {}
 
 

@@ -28,6 +28,7 @@ class ModelWarning(UserWarning):
     file, the key, what is implausible and why."""
 
 
+BODY = {"teeth": False}  # metadata of a Gear field that the tooth contact (LTCA) does not depend on
 STEEL_DENSITY = 7850.0  # [kg/m^3], the default of a gear body
 
 AXES = {"x": np.array([1.0, 0.0, 0.0]), "y": np.array([0.0, 1.0, 0.0]), "z": np.array([0.0, 0.0, 1.0])}
@@ -35,30 +36,39 @@ AXES = {"x": np.array([1.0, 0.0, 0.0]), "y": np.array([0.0, 1.0, 0.0]), "z": np.
 
 @dataclass(frozen=True)
 class Gear:
-    """A gear body with two lateral translations and one rotation."""
+    """A gear body with two lateral translations and one rotation. Fields
+    marked BODY describe the body and its place, not its teeth: every other
+    field keys the gear's cached LTCA curves (fgmbs.model.ltca_cache), so a
+    new tooth field cannot be forgotten there."""
 
-    name: str
+    name: str = field(metadata=BODY)
     kind: str  # "spur", "helical" or "face"
     teeth: int
     module: float  # normal module [m]
     face_width: float  # [m]
     pressure_angle: float  # normal pressure angle [rad]
     helix_angle: float  # [rad]
-    mass: float  # [kg]
-    inertia: float  # polar moment of inertia about the gear axis [kg m^2]
-    centre: np.ndarray  # world position of the gear centre (face gear: on its axis, in its pitch plane) [m]
-    axis: np.ndarray  # unit vector along the gear axis (sign free)
-    lateral_dofs: tuple[str, str]  # world axes of the two lateral coordinates
-    eccentricity: float = 0.0  # [m]
-    eccentricity_phase: float = 0.0  # [rad]
-    installation: float = 0.0  # [m]
-    installation_phase: float = 0.0  # [rad]
+    mass: float = field(metadata=BODY)  # [kg]
+    inertia: float = field(metadata=BODY)  # polar moment of inertia about the gear axis [kg m^2]
+    centre: np.ndarray = field(
+        metadata=BODY
+    )  # world position of the gear centre (face gear: on its axis, in its pitch plane) [m]
+    axis: np.ndarray = field(metadata=BODY)  # unit vector along the gear axis (sign free)
+    lateral_dofs: tuple[str, str] = field(metadata=BODY)  # world axes of the two lateral coordinates
+    eccentricity: float = field(default=0.0, metadata=BODY)  # [m]
+    eccentricity_phase: float = field(default=0.0, metadata=BODY)  # [rad]
+    installation: float = field(default=0.0, metadata=BODY)  # [m]
+    installation_phase: float = field(default=0.0, metadata=BODY)  # [rad]
     youngs_modulus: float = 206e9  # [Pa]
     poisson_ratio: float = 0.3
     inner_radius: float | None = None  # face gear: inner radius of the face width [m]; None: centred between limits
-    bore_diameter: float | None = None  # of the gear body [m]; None: none (fgmbs.physics.gear_body)
-    density: float = STEEL_DENSITY  # of the gear body [kg/m^3]
-    helix_hand: str | None = None  # "left" or "right" for a helical gear (sets the sign of its thrust); None otherwise
+    bore_diameter: float | None = field(
+        default=None, metadata=BODY
+    )  # of the gear body [m]; None: none (fgmbs.physics.gear_body)
+    density: float = field(default=STEEL_DENSITY, metadata=BODY)  # of the gear body [kg/m^3]
+    helix_hand: str | None = field(
+        default=None, metadata=BODY
+    )  # "left" or "right" for a helical gear (sets the sign of its thrust); None otherwise
 
     @property
     def pitch_radius(self) -> float:

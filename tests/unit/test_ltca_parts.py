@@ -173,3 +173,29 @@ def test_cli_stiffness_prints_writes_json_and_plots(tmp_path, reference_model_pa
     assert data["pairs"]["12"]["face_gear_mm"]["torque_radius"] == pytest.approx(285.0)
     assert "undercut limit 270.30 mm" in printed and "engaged by the pinion 270.30–308.00 mm" in printed
     assert out_png.stat().st_size > 10_000
+
+
+def test_the_ltca_cache_key_follows_every_tooth_field_of_a_gear():
+    # a gear field that the teeth depend on must change the key of its cached curve (a stale curve would be
+    # served otherwise); the body's mass, placement and errors must not (a sweep over them reuses the curves)
+    from fgmbs.model.transmission import Gear
+    from tests.conftest import MODELS
+
+    gears = load_model(MODELS / "spur_pair.toml").gears
+    pinion, gear = gears["pinion"], gears["gear"]
+    settings = ltca.LtcaSettings(64, 20, 0.0, 0.0)
+    base = ltca_cache.cache_key(pinion, gear, 1000.0, settings)
+
+    def other(value):
+        if isinstance(value, str):
+            return value + "x"
+        if isinstance(value, tuple):
+            return value[::-1]
+        if value is None:
+            return 1e-3
+        return value * 1.5 + 1
+
+    for f in dataclasses.fields(Gear):
+        changed = dataclasses.replace(pinion, **{f.name: other(getattr(pinion, f.name))})
+        keyed = ltca_cache.cache_key(changed, gear, 1000.0, settings) != base
+        assert keyed == f.metadata.get("teeth", True), f.name
