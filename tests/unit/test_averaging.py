@@ -2,6 +2,7 @@
 the floor of the averaging window, and the stopping rule of --tolerance on a
 stream of period means whose scatter is known exactly."""
 
+import re
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -116,3 +117,24 @@ def test_a_max_duration_shorter_than_the_planned_run_is_one_sentence(capsys):
 
     assert main(["run", str(MODELS / "spur_pair.toml"), "--tolerance", "0.01", "--max-duration", "1e-4"]) == 2
     assert "is shorter than the planned run of 0.002 s; give a longer one" in capsys.readouterr().err
+
+
+def test_the_progress_bar_ends_at_100_percent_even_when_averaging_goes_on(capsys):
+    # tolerance runs extend the run: the bar's total grows with it instead of passing 100 % (tqdm warned at 102 %)
+    from fgmbs.pipeline import run
+
+    t = load_model(MODELS / "spur_pair.toml", {"gear.pinion.eccentricity_um": 5.0})
+    run(t, progress=True, tolerance=1e-6, max_duration=0.012)
+    shown = [int(p) for p in re.findall(r"(\d+)%\|", capsys.readouterr().err)]
+    assert shown and max(shown) == 100 and shown[-1] == 100
+
+
+def test_a_coefficient_without_a_standard_error_says_why():
+    from fgmbs.pipeline import run
+    from fgmbs.report import summary, table
+
+    t = load_model(MODELS / "spur_pair.toml")
+    with pytest.warns(RunLengthWarning):
+        done = run(t, duration=1.5e-4, progress=False)  # one mesh cycle after no transient: one period mean
+    text = table(summary(done.results, done.load_sharing, done.assembly), {})
+    assert "none (1 period)" in text and "nan" not in text
