@@ -110,7 +110,9 @@ def load_sharing(results: Results, asm: Assembly, window: Window | None = None) 
             f"{asm.transmission.operating.input_power:g}), so it has no load-sharing coefficient; give the "
             "operating point a positive power"
         )
-    window = window or averaging_window(asm, float(t[-1]), results.info["transient_s"])
+    # the run's end, not its last sample: recorded every n-th step, the last block ends after its first sample
+    end = float(results.info.get("duration_s", t[-1]))
+    window = window or averaging_window(asm, end, results.info["transient_s"])
     inside = (t >= window.start - 1e-12) & (t < window.end - 1e-12)
     # a sample on a period boundary opens the next period, whatever the rounding of its time
     period_index = np.minimum(((t[inside] - window.start) / window.period + 1e-9).astype(int), window.periods - 1)
@@ -124,14 +126,17 @@ def load_sharing(results: Results, asm: Assembly, window: Window | None = None) 
     pairs, series = {}, {}
     for name in asm.transmission.meshes:
         force = results[f"mesh_force.{name}"]
+        # recorded below the step rate, each sample is a block mean with its extremes beside it (fgmbs.solve)
+        peak = results.series.get(f"mesh_force_peak.{name}", force)
+        least = results.series.get(f"mesh_force_least.{name}", force)
         ratio = force / normaliser[name]
         inside_ratio = ratio[inside]
         k = asm.kin.meshes[name]
         pairs[name] = PairCoefficient(
             mean=float(inside_ratio.mean()),
-            peak=float(inside_ratio.max()),
+            peak=float(peak[inside].max() / normaliser[name]),
             spread=_standard_error(inside_ratio, period_index, window.periods),
-            minimum_force_ratio=float(force[inside].min() / nominal[name]),
+            minimum_force_ratio=float(least[inside].min() / nominal[name]),
             mean_global=mean_force[name] / nominal[name],
             spread_global=_standard_error(force[inside] / nominal[name], period_index, window.periods),
             mean_force=mean_force[name],

@@ -14,7 +14,9 @@ import numpy as np
 class Results:
     """`time` [s] and named series sampled at those times, SI units:
     `q`, `v` (samples x coordinates, names in info["dof_names"]),
-    `mesh_force.NAME` (along the tooth normal) [N], `mesh_deflection.NAME`
+    `mesh_force.NAME` (along the tooth normal; with [solver] record_every > 1
+    the mean over each block of that many steps, its extremes in
+    `mesh_force_peak.NAME` and `mesh_force_least.NAME`) [N], `mesh_deflection.NAME`
     (along the tooth normal) [m], `mesh_axial_force.NAME` (helical meshes:
     F_bn sin(beta_b), the flank's sign) [N], `gear_thrust.GEAR` (helical gears:
     the sum of their meshes' axial forces along the gear's axis) [N],

@@ -24,6 +24,7 @@ from fgmbs.results import Results
 
 RUNAWAY_DISPLACEMENT = 1e-3  # [m] a lateral displacement no gearbox survives: the integration has diverged
 CHECK_EVERY = 500  # steps between divergence checks and progress updates
+CHUNK_STEPS = 20_000  # steps per Exudyn call: bounds the full-rate samples held at once (~12 MB for the reference)
 SHORTEST_STEP = 1e-10  # [s] below ~1e-11 s Exudyn silently skips sensor samples (measured); no gear model needs it
 
 
@@ -155,7 +156,9 @@ class Simulation:
         self.solver = solver
         self.steps_done = 0
         self.wall = 0.0
-        self._chunks: list[tuple] = []
+        self._chunks: list[tuple] = []  # states at the output rate
+        self._blocks: list[tuple] = []  # (mean, largest, least) mesh force over each closed output block
+        self._carry: tuple | None = None  # (step indices, mesh forces) of the block a chunk left open
         self._failure: dict = {}
         self._bar = _progress_bar(self.plan.steps * self.plan.step, t.name) if progress else None
         self._counter = 0
@@ -237,14 +240,17 @@ class Simulation:
         return True
 
     def advance(self, end: float) -> None:
-        """Integrate on to time `end` [s] (rounded up to whole steps)."""
+        """Integrate on to time `end` [s] (rounded up to whole steps), CHUNK_STEPS at a time."""
         p = self.plan
         target = int(np.ceil(end / p.step - 1e-6))
-        if target <= self.steps_done:
-            return
         if self._bar is not None and target * p.step > self._bar.total:
             self._bar.total = target * p.step
             self._bar.refresh()
+        while self.steps_done < target:
+            self._integrate(min(target, self.steps_done + CHUNK_STEPS))
+
+    def _integrate(self, target: int) -> None:
+        p = self.plan
         mbs = self.model.mbs
         if self.steps_done:  # continue from the state the last chunk ended in
             state = mbs.systemData.GetSystemState(exu.ConfigurationType.Current)
@@ -257,7 +263,9 @@ class Simulation:
         settings.timeIntegration.explicit.computeEndOfStepAccelerations = False  # saves a fifth RHS call per step
         settings.solution.file.write = False
         settings.timeIntegration.automaticStepSize = False
-        settings.solution.sensors.writePeriod = p.step * self.transmission.solver.record_every * (1 - 1e-9)
+        settings.solution.sensors.writePeriod = p.step * (
+            1 - 1e-9
+        )  # every step: the mesh forces' block means need them
         settings.show.computationTime = False
         settings.show.statistics = False
         started = clock.perf_counter()
@@ -272,10 +280,10 @@ class Simulation:
         finally:
             exu.config.printToConsole = True
         self.wall += clock.perf_counter() - started
-        chunk = self._collect(first=not self._chunks, steps=target - self.steps_done)
+        chunk = self._collect(first=self.steps_done == 0, steps=target - self.steps_done)
         self.steps_done = target
-        self._chunks.append(chunk)
         self._check(chunk)
+        self._record(chunk)
         if self._bar is not None:
             self._bar.update(self.time - self._bar.n)
 
@@ -319,8 +327,7 @@ class Simulation:
         for k, gear in enumerate(asm.spline_params):
             slip[:, 2 * k : 2 * k + 2] = mbs.GetSensorStoredData(self.model.slip_sensors[gear])[skip:, 1:3]
         extra = {name: mbs.GetSensorStoredData(i)[skip:, 1:] for name, i in self.extra_sensors.items()}
-        record = self.transmission.solver.record_every
-        expected = steps // record + (1 - skip)
+        expected = steps + (1 - skip)
         if len(time) < expected - 1 and not self._failure:  # Exudyn skipped samples (a step near its resolution)
             raise RunError(
                 f"{self.transmission.source}: Exudyn recorded {len(time)} of {expected} samples at the step "
@@ -328,13 +335,30 @@ class Simulation:
             )
         return time, q, v, slip, extra
 
+    def _record(self, chunk) -> None:
+        """Keep every record_every-th state and, over each such block of steps, the mean, largest and least
+        force of every mesh: the coefficients' means stay exact at any output rate (a mean of block means of
+        equal blocks), and memory grows with the output rate, not the step."""
+        time, q, v, slip, extra = chunk
+        every = self.transmission.solver.record_every
+        step_index = np.rint(time / self.plan.step).astype(np.int64)
+        force = self.asm.mesh_forces(time, q, v)
+        if self._carry is not None:  # the block the last chunk left open
+            step_index, force = np.concatenate([self._carry[0], step_index]), np.concatenate([self._carry[1], force])
+        block = step_index // every
+        complete = block < block[-1] if step_index[-1] % every != every - 1 else np.ones(len(block), bool)
+        self._carry = (step_index[~complete], force[~complete])
+        self._blocks.append(_block_statistics(block[complete], force[complete]))
+        kept = step_index[-len(time) :] % every == 0
+        self._chunks.append((time[kept], q[kept], v[kept], slip[kept], {k: x[kept] for k, x in extra.items()}))
+
     def close(self) -> None:
         if self._bar is not None:
             self._bar.close()
             self._bar = None
 
     def results(self) -> Results:
-        """Everything simulated so far."""
+        """Everything simulated so far, at the output rate (every record_every-th step)."""
         time, q, v, slip = (np.concatenate([c[i] for c in self._chunks]) for i in range(4))
         extra = {
             f"sensor.{name}": np.concatenate([c[4][name] for c in self._chunks]).squeeze()
@@ -342,6 +366,15 @@ class Simulation:
         }
         asm, p, t = self.asm, self.plan, self.transmission
         series = {"q": q, "v": v, "slip": slip, **element_series(asm, time, q, v, slip), **extra}
+        if t.solver.record_every > 1:  # block statistics of the mesh forces instead of their samples
+            blocks = list(self._blocks)
+            if self._carry is not None and len(self._carry[0]):  # the last block, still open
+                blocks.append(_block_statistics(self._carry[0] // t.solver.record_every, self._carry[1]))
+            mean, peak, least = (np.concatenate([b[i] for b in blocks]) for i in range(3))
+            for j, name in enumerate(asm.mesh_names):
+                series[f"mesh_force.{name}"] = mean[:, j]
+                series[f"mesh_force_peak.{name}"] = peak[:, j]
+                series[f"mesh_force_least.{name}"] = least[:, j]
         info = {
             "model": t.name,
             "source": t.source,
@@ -364,6 +397,21 @@ class Simulation:
             "realtime_factor": self.time / self.wall if self.wall > 0 else float("nan"),
         }
         return Results(time, series, info)
+
+
+def _block_statistics(block: np.ndarray, force: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean, largest and least mesh force (rows: consecutive blocks, columns: meshes) of samples grouped by
+    their block number (sorted)."""
+    if not len(block):
+        empty = np.zeros((0, force.shape[1]))
+        return empty, empty, empty
+    starts = np.flatnonzero(np.r_[True, block[1:] != block[:-1]])
+    counts = np.diff(np.r_[starts, len(block)])[:, None]
+    return (
+        np.add.reduceat(force, starts, axis=0) / counts,
+        np.maximum.reduceat(force, starts, axis=0),
+        np.minimum.reduceat(force, starts, axis=0),
+    )
 
 
 def simulate(

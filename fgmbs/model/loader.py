@@ -143,7 +143,14 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "averaging_turns": Key(
             "int", 1, 2, POSITIVE, "a whole number >= 1", "whole periods of the slowest excitation averaged"
         ),
-        "record_every": Key("int", 1, 1, POSITIVE, "a whole number >= 1", "record every n-th step"),
+        "record_every": Key(
+            "int",
+            1,
+            1,
+            POSITIVE,
+            "a whole number >= 1",
+            "keep every n-th state; mesh forces as means over each n steps, with their extremes (memory / n)",
+        ),
     },
     "gear": {
         "name": Key("str", doc="body name, unique among gears and rotors"),

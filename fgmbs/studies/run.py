@@ -14,6 +14,10 @@ from fgmbs.studies.execute import run_sweep
 from fgmbs.studies.store import Store
 from fgmbs.studies.table import coefficient_keys, standard_errors, write_tables
 
+# a case outside the time-history study keeps every 8th state and the mesh forces' block means (fgmbs.solve):
+# its coefficients agree with every-step recording to 1e-5 and its memory is an eighth
+STUDY_RECORD_EVERY = 8
+
 
 def run_study(
     study: Study,
@@ -51,6 +55,8 @@ def run_study(
         study, run_fixed, duration = reduced(study), dict(REDUCED_RUN), REDUCED_DURATION
     else:
         run_fixed, duration = {"solver.averaging_turns": turns}, None
+        if study.kind != "histories":  # the table needs the coefficients only: states at a tenth of the step rate
+            run_fixed["solver.record_every"] = STUDY_RECORD_EVERY
     histories = str(folder / "histories") if study.kind == "histories" else None
     per_sweep = [
         (
