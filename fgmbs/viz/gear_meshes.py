@@ -68,14 +68,16 @@ def _ring_mesh(outer_layers: list[np.ndarray], inner_layers: list[np.ndarray], h
 
 def cylindrical_gear_mesh(gear, layers: int = 9):
     """Spur (layers are equal) or helical gear (each layer turned by
-    z tan(beta) / r_p) of the gear's face width, centred on z = 0."""
+    z tan(beta) / r_p, positive about z for a right hand: a right-handed screw
+    in any right-handed frame) of the gear's face width, centred on z = 0."""
     outline = transverse_outline(gear)
     angle = np.arctan2(outline[:, 1], outline[:, 0])
     bore = radii(gear).bore * np.column_stack([np.cos(angle), np.sin(angle)])
     heights = np.linspace(-gear.face_width / 2, gear.face_width / 2, layers if gear.helix_angle else 2)
+    hand = -1.0 if gear.helix_hand == "left" else 1.0
     outer, inner = [], []
     for z in heights:
-        twist = z * np.tan(gear.helix_angle) / gear.pitch_radius
+        twist = hand * z * np.tan(gear.helix_angle) / gear.pitch_radius
         c, s = np.cos(twist), np.sin(twist)
         turn = np.array([[c, -s], [s, c]])
         outer.append(outline @ turn.T)

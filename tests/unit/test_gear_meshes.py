@@ -98,3 +98,17 @@ def test_no_two_gears_interpenetrate_beyond_their_tooth_zones(models, path):
                 continue
             local = (world[a] - layout.position[b]) @ layout.rotation0[b]
             assert not solid_below_tooth_zone(t, gear, local).any(), f"{a} enters the body of {b}"
+
+
+def test_a_left_hand_helical_gear_is_the_mirror_image_of_a_right_hand_one():
+    # handedness is what a mirror changes: the left-hand mesh is the right-hand one with z -> -z, and not itself
+    import dataclasses
+
+    from fgmbs.viz.gear_meshes import cylindrical_gear_mesh
+
+    gear = load_model(MODELS / "fgdpsts.toml").gears["O6"]
+    right = cylindrical_gear_mesh(dataclasses.replace(gear, helix_hand="right")).vertices
+    left = cylindrical_gear_mesh(dataclasses.replace(gear, helix_hand="left")).vertices
+    ordered = lambda v: v[np.lexsort(np.round(v, 9).T)]
+    np.testing.assert_allclose(ordered(left), ordered(right * [1.0, 1.0, -1.0]), atol=1e-9)
+    assert not np.allclose(ordered(left), ordered(right), atol=1e-6)
