@@ -141,7 +141,12 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "float", 1.0, OPTIONAL, NONNEG, "a time >= 0", "time before averaging; absent: from the modal decay rates"
         ),
         "averaging_turns": Key(
-            "int", 1, 2, POSITIVE, "a whole number >= 1", "whole periods of the slowest excitation averaged"
+            "int",
+            1,
+            2,
+            POSITIVE,
+            "a whole number >= 1",
+            "whole periods of the slowest excitation averaged (raised to the floor: 20 slowest mesh cycles, 2 periods)",
         ),
         "record_every": Key(
             "int",
