@@ -127,7 +127,9 @@ def plan(asm: Assembly, duration: float | None = None, step: float | None = None
 class Simulation:
     """A transmission built once as an Exudyn system, integrated chunk by chunk:
     `advance(end)` continues from where the last chunk stopped (same steps,
-    same time grid), `results()` collects everything so far. `customize(model)`
+    same time grid), `results()` collects everything so far. It starts from
+    `initial` = (coordinates, velocities) in Assembly order or, by default,
+    from the static state under load at rest. `customize(model)`
     may add Exudyn bodies, connectors and sensors to the built system (an
     `ExudynModel`: `.mbs`, `.node[name]`); the step then also respects the
     added coordinates, and every added sensor reaches `Results` as
@@ -414,19 +416,10 @@ def _block_statistics(block: np.ndarray, force: np.ndarray) -> tuple[np.ndarray,
     )
 
 
-def simulate(
-    t: Transmission,
-    duration: float | None = None,
-    step: float | None = None,
-    progress: bool = True,
-    solver: str = "RK44",
-    initial: tuple[np.ndarray, np.ndarray] | None = None,
-    customize: Callable[[ExudynModel], None] | None = None,
-) -> Results:
-    """Simulate a transmission for its planned run (`plan`), from `initial` =
-    (coordinates, velocities) in Assembly order or, by default, from its
-    static state under load at rest; `customize` as in `Simulation`."""
-    sim = Simulation(t, duration, step, progress, solver, initial, customize)
+def simulate(t: Transmission, duration: float | None = None, step: float | None = None, **options) -> Results:
+    """Simulate a transmission for its planned run (`plan`); `options` are
+    those of `Simulation` (progress, solver, initial state, customize)."""
+    sim = Simulation(t, duration, step, **options)
     sim.advance(sim.plan.steps * sim.plan.step)
     sim.close()
     return sim.results()
