@@ -102,8 +102,16 @@ def _compiled_rhs(asm):
     for j, c in enumerate(curves):
         table[j, : len(c)] = c
     laws = list(asm.spline_params.values())
+    # each mesh acts on its two gears' six coordinates, each shaft on two rotations: index lists, not dense rows
+    pairs = [asm.kin.meshes[n] for n in asm.mesh_names]
+    mesh_index = np.array(
+        [[asm.start[k.driver] + c for c in range(3)] + [asm.start[k.driven] + c for c in range(3)] for k in pairs]
+    )
+    shafts = tr.shafts
     args = (
-        asm.mesh_matrix,
+        len(asm.dof_names),
+        mesh_index,
+        np.take_along_axis(asm.mesh_matrix, mesh_index, axis=1),
         constant,
         amplitude,
         omega,
@@ -116,8 +124,8 @@ def _compiled_rhs(asm):
         *asm._bearing_law,
         np.array([asm.start[g] for g in asm.spline_params], dtype=np.int64),
         np.array([[getattr(law, f) for f in law._fields] for law in laws]).reshape(len(laws), 8),
-        asm._shaft_stiffness,
-        asm._shaft_damping,
+        np.array([[asm.rotation(sh.a), asm.rotation(sh.b)] for sh in shafts], dtype=np.int64).reshape(len(shafts), 2),
+        np.array([[sh.stiffness, sh.damping] for sh in shafts]).reshape(len(shafts), 2),
         asm.load,
         1.0 / asm.mass,
     )
@@ -125,16 +133,46 @@ def _compiled_rhs(asm):
 
     @numba.njit(cache=False)
     def rhs(
-        time, y, mm, ec, ea, ew, ep, table, count, freq, cphase, cdamp, back, bi, bk, bc, bb, si, sl, ks, cs, load, im
+        time,
+        y,
+        out,
+        n,
+        mi,
+        mc,
+        ec,
+        ea,
+        ew,
+        ep,
+        table,
+        count,
+        freq,
+        cphase,
+        cdamp,
+        back,
+        bi,
+        bk,
+        bc,
+        bb,
+        si,
+        sl,
+        sh,
+        shk,
+        load,
+        im,
     ):
-        n = mm.shape[1]
-        q, v = y[:n], y[n : 2 * n]
-        f = load - ks @ q - cs @ v
-        for j in range(mm.shape[0]):
+        """y' into `out` (no allocation per call)."""
+        q, v, f = y[:n], y[n : 2 * n], out[n : 2 * n]
+        f[:] = load
+        for k in range(len(sh)):
+            a, b = sh[k, 0], sh[k, 1]
+            torque = shk[k, 0] * (q[a] - q[b]) + shk[k, 1] * (v[a] - v[b])
+            f[a] -= torque
+            f[b] += torque
+        for j in range(mi.shape[0]):
             x, xd = ec[j], 0.0
-            for k in range(n):
-                x += mm[j, k] * q[k]
-                xd += mm[j, k] * v[k]
+            for k in range(6):
+                x += mc[j, k] * q[mi[j, k]]
+                xd += mc[j, k] * v[mi[j, k]]
             for k in range(ea.shape[1]):
                 x += ea[j, k] * np.cos(ew[j, k] * time + ep[j, k])
                 xd -= ea[j, k] * ew[j, k] * np.sin(ew[j, k] * time + ep[j, k])
@@ -148,12 +186,13 @@ def _compiled_rhs(asm):
                 force = min(stiffness * (x + back[j]) + cdamp[j] * xd, 0.0)
             else:
                 force = 0.0
-            for k in range(n):
-                f[k] -= force * mm[j, k]
+            for k in range(6):
+                f[mi[j, k]] -= force * mc[j, k]
         for k in range(len(bi)):
             u = q[bi[k]]
             f[bi[k]] -= bk[k] * (u - max(min(u, bb[k]), -bb[k])) + bc[k] * v[bi[k]]
-        rate = np.zeros(2 * len(si))
+        rate = out[2 * n :]
+        rate[:] = 0.0
         for k in range(len(si)):
             stiff, cx, cy, s1, s2, friction, cm, width = sl[k]
             a, b = si[k], si[k] + 1
@@ -177,11 +216,9 @@ def _compiled_rhs(asm):
                 fy -= stiff * ramp * q[b] / r + cy * u * v[b]
             f[a] += fx
             f[b] += fy
-        out = np.empty_like(y)
         out[:n] = v
-        out[n : 2 * n] = f * im
-        out[2 * n :] = rate
-        return out
+        for k in range(n):
+            f[k] *= im[k]
 
     return rhs, args
 
@@ -193,14 +230,18 @@ def _compiled_rk4(rhs):
     def integrate(y0, h, steps, *args):
         out = np.empty((steps + 1, len(y0)))
         out[0] = y0
-        y = y0.copy()
+        y, stage = y0.copy(), np.empty(len(y0))
+        k1, k2, k3, k4 = np.empty(len(y0)), np.empty(len(y0)), np.empty(len(y0)), np.empty(len(y0))
         for i in range(steps):
             time = i * h
-            k1 = rhs(time, y, *args)
-            k2 = rhs(time + 0.5 * h, y + 0.5 * h * k1, *args)
-            k3 = rhs(time + 0.5 * h, y + 0.5 * h * k2, *args)
-            k4 = rhs(time + h, y + h * k3, *args)
-            y = y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            rhs(time, y, k1, *args)
+            stage[:] = y + 0.5 * h * k1
+            rhs(time + 0.5 * h, stage, k2, *args)
+            stage[:] = y + 0.5 * h * k2
+            rhs(time + 0.5 * h, stage, k3, *args)
+            stage[:] = y + h * k3
+            rhs(time + h, stage, k4, *args)
+            y += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
             out[i + 1] = y
         return out
 

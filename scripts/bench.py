@@ -24,6 +24,7 @@ from fgmbs.pipeline import run
 from fgmbs.postprocess import element_series
 from fgmbs.reference_ode import simulate_compiled, simulate_reference
 from fgmbs.solve import RunLengthWarning, simulate
+from fgmbs.studies.run import STUDY_RECORD_EVERY
 
 MODEL = Path(__file__).resolve().parents[1] / "models" / "fgdpsts.toml"
 
@@ -84,7 +85,8 @@ def main() -> None:
     print(f"  ratio floor / Exudyn per step: {floor.info['steps_per_s'] / statistics.median(rates):.1f}x")
 
     started = time.perf_counter()
-    case = run(load_model(MODEL, {"solver.averaging_turns": args.turns}), progress=False, tolerance=args.tolerance)
+    study = {"solver.averaging_turns": args.turns, "solver.record_every": STUDY_RECORD_EVERY}  # as fgmbs study runs it
+    case = run(load_model(MODEL, study), progress=False, tolerance=args.tolerance)
     p = case.precision
     print(
         f"one study case (baseline) to standard error {args.tolerance:g}: {time.perf_counter() - started:.1f} s wall, "
