@@ -120,11 +120,12 @@ def run(args) -> int:
 
 
 def sweep(args) -> int:
+    from fgmbs.load_sharing import omega_standard_errors
     from fgmbs.model.loader import check_override_names
     from fgmbs.studies.cases import cartesian, invalid_cases
     from fgmbs.studies.execute import run_sweep
     from fgmbs.studies.store import Store
-    from fgmbs.studies.table import standard_errors, write_tables
+    from fgmbs.studies.table import write_tables
 
     if len(args.param) != len(args.values):
         raise ModelError(
@@ -161,7 +162,7 @@ def sweep(args) -> int:
     csv_path, json_path = write_tables(rows, out, args.json)
     for row in rows:
         if row["status"] == "ok":
-            errors = standard_errors(row["dlsc"])
+            errors = omega_standard_errors(row["dlsc"])
             omega = "  ".join(
                 f"{k} {v:.4f} ± {errors[k]:.4f}" for k, v in row["dlsc"].items() if k.startswith("Omega_")
             )

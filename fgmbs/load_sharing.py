@@ -83,14 +83,21 @@ class LoadSharing:
         return out
 
 
+def omega_standard_errors(dlsc: dict) -> dict[str, float]:
+    """Omega_<group>[_global] -> its standard error, from the JSON form
+    (LoadSharing.as_dict): that of the pair that sets it."""
+    out = {f"Omega_{g}": e for g, e in dlsc.get("omega_spread", {}).items()}
+    out.update({f"Omega_{g}_global": e for g, e in dlsc.get("omega_global_spread", {}).items()})
+    return out
+
+
 def averaging_window(asm: Assembly, end: float, transient: float) -> Window:
     """The slowest excitation period of which at least one whole period fits
     between the transient and the end; the window ends at `end`."""
-    available = end - transient
-    for period, label in modal.excitation_periods(asm):
-        n = int(np.floor(available / period + 1e-9))
-        if n >= 1:
-            return Window(max(end - n * period, 0.0), end, period, label, n)
+    fits = modal.whole_periods(asm, end - transient)
+    if fits is not None:
+        period, label, n = fits
+        return Window(max(end - n * period, 0.0), end, period, label, n)
     raise RunError(
         f"{asm.transmission.source}: the run ends at {end:.4g} s, before one mesh cycle after the transient of "
         f"{transient:.4g} s; simulate longer (--duration)"

@@ -58,8 +58,10 @@ def run(
     sim = Simulation(t, duration, step, progress, customize=customize)
     p = sim.plan
     sim.advance(p.steps * p.step)
-    precision = None
-    if tolerance is not None:
+    if tolerance is None:
+        precision, results = None, sim.results()
+        ls = load_sharing(results, sim.asm)
+    else:
         limit = max_duration if max_duration is not None else p.transient + MAX_DURATION_FACTOR * p.periods * p.period
         if limit < p.duration - 1e-12:
             sim.close()
@@ -67,12 +69,9 @@ def run(
                 f"{t.source}: --max-duration {limit:.4g} s is shorter than the planned run of {p.duration:.4g} s; "
                 "give a longer one"
             )
-        precision = average_to_tolerance(sim, tolerance, limit)
-    sim.close()
-    results = sim.results()
-    ls = load_sharing(results, sim.asm)
-    if precision is not None:
+        precision, results, ls = average_to_tolerance(sim, tolerance, limit)
         results.info["precision"] = asdict(precision)
+    sim.close()
     results.series.update({f"dlsc.{name}": series for name, series in ls.series.items()})
     return Run(t, sim.asm, results, ls, precision)
 
@@ -87,9 +86,12 @@ def periods_for(standard_error: float, periods: int, tolerance: float) -> int:
     return int(np.floor((scatter / tolerance) ** 2)) + 1
 
 
-def average_to_tolerance(sim: Simulation, tolerance: float, max_duration: float) -> Precision:
+def average_to_tolerance(
+    sim: Simulation, tolerance: float, max_duration: float
+) -> tuple[Precision, Results, LoadSharing]:
     """Continue `sim` by whole periods until every pair's standard error is
-    below `tolerance` or `max_duration` [s] is reached. Each continuation runs
+    below `tolerance` or `max_duration` [s] is reached; how far it got, and
+    the results and coefficients it stopped at. Each continuation runs
     half the periods the scatter so far predicts (`periods_for`), at least one:
     a scatter estimated from few periods is biased high, and halving the
     distance stops within a period of the count the scatter implies instead
@@ -97,11 +99,13 @@ def average_to_tolerance(sim: Simulation, tolerance: float, max_duration: float)
     p = sim.plan
     most = int(np.floor((max_duration - p.transient) / p.period + 1e-9))
     while True:
-        ls = load_sharing(sim.results(), sim.asm)
+        results = sim.results()
+        ls = load_sharing(results, sim.asm)
         errors = ls.standard_errors()
         worst = max(errors, key=errors.get)
         n = ls.window.periods
         if errors[worst] < tolerance or n >= most:
-            return Precision(tolerance, errors[worst], worst, bool(errors[worst] < tolerance), n, max_duration)
+            met = bool(errors[worst] < tolerance)
+            return Precision(tolerance, errors[worst], worst, met, n, max_duration), results, ls
         needed = max(periods_for(e, n, tolerance) for e in errors.values())
         sim.advance(p.transient + min(n + max(1, -(-(needed - n) // 2)), most) * p.period)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fgmbs.load_sharing import LoadSharing, dimensionless_time_scale
+from fgmbs.load_sharing import LoadSharing, dimensionless_time_scale, omega_standard_errors
 from fgmbs.physics.assembly import Assembly
 from fgmbs.postprocess import axial_forces
 from fgmbs.results import Results
@@ -88,14 +88,14 @@ def table(data: dict, paper: dict) -> str:
                 _fmt(p["min_force_ratio"], 3),
             )
         )
-    errors = {**d["omega_spread"], **{f"{g}_global": e for g, e in d["omega_global_spread"].items()}}
+    errors = omega_standard_errors(d)
     for key in sorted(k for k in d if k.startswith("Omega_")):
         r = paper.get(key)
         rows.append(
             (
                 key.replace("Omega_", "Ω_"),
                 _fmt(d[key]),
-                _fmt(errors[key.removeprefix("Omega_")], no_error=no_error),
+                _fmt(errors[key], no_error=no_error),
                 _fmt(r) if r else "",
                 f"{d[key] - r:+.4f}" if r else "",
                 "",

@@ -93,11 +93,9 @@ def plan(asm: Assembly, duration: float | None = None, step: float | None = None
         if periods < floor.periods:
             covers = f"{periods} × {floor.period:.4g} s ({floor.label})"
             if periods == 0:  # the window falls back to whole periods of the slowest excitation that fits
-                fits = [(p, label) for p, label in modal.excitation_periods(asm) if p <= total - transient + 1e-12]
+                fits = modal.whole_periods(asm, total - transient)
                 covers = f"no whole {floor.label} ({floor.period:.4g} s) but " + (
-                    f"{int((total - transient) / fits[0][0] + 1e-9)} × {fits[0][0]:.4g} s ({fits[0][1]})"
-                    if fits
-                    else "nothing"
+                    f"{fits[2]} × {fits[0]:.4g} s ({fits[1]})" if fits else "nothing"
                 )
             notes.append(
                 f"the run of {total:.4g} s averages {covers} after a {transient:.4g} s transient: fewer than the "
@@ -201,10 +199,8 @@ class Simulation:
         m, k, d = self.model.mbs.ComputeLinearizedSystem(exu.SimulationSettings())
         keep = self._mechanical_coordinates(len(m))
         m, k, d = (a[np.ix_(keep, keep)] for a in (m, k, d))
-        n = len(keep)
-        inv_m = np.linalg.inv(m)
-        lam = np.abs(np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-inv_m @ k, -inv_m @ d]]))).max()
-        stable = modal.STEP_SAFETY * modal.RK4_STABILITY / lam
+        lam = np.abs(modal.state_eigenvalues(np.linalg.inv(m), d, k)).max()
+        stable = modal.stable_step(lam)
         # |lambda| of a lightly damped mode is its angular frequency
         self.plan = replace(self.plan, highest_frequency=max(self.plan.highest_frequency, lam / (2 * np.pi)))
         p = self.plan
@@ -343,6 +339,9 @@ class Simulation:
         equal blocks), and memory grows with the output rate, not the step."""
         time, q, v, slip, extra = chunk
         every = self.transmission.solver.record_every
+        if every == 1:  # every sample kept: the mesh forces follow from them (element_series)
+            self._chunks.append(chunk)
+            return
         step_index = np.rint(time / self.plan.step).astype(np.int64)
         force = self.asm.mesh_forces(time, q, v)
         if self._carry is not None:  # the block the last chunk left open

@@ -31,10 +31,18 @@ class StepChoice:
 def eigenvalues(asm: Assembly) -> np.ndarray:
     """Eigenvalues of the first-order state matrix of the linearised system [1/s]."""
     m, c, k = asm.linear_matrices()
-    inv_m = np.diag(1.0 / np.diag(m))
-    n = asm.n
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-inv_m @ k, -inv_m @ c]])
-    return np.linalg.eigvals(a)
+    return state_eigenvalues(np.diag(1.0 / np.diag(m)), c, k)
+
+
+def state_eigenvalues(inv_m: np.ndarray, c: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """Eigenvalues of [[0, I], [-M^-1 K, -M^-1 C]] [1/s], from M^-1, C and K."""
+    n = len(k)
+    return np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-inv_m @ k, -inv_m @ c]]))
+
+
+def stable_step(fastest_eigenvalue: float) -> float:
+    """RK4 stability limit with the margin STEP_SAFETY for |lambda|max [1/s] -> [s]."""
+    return STEP_SAFETY * RK4_STABILITY / fastest_eigenvalue
 
 
 def natural_frequencies(asm: Assembly) -> np.ndarray:
@@ -51,7 +59,7 @@ def choose_step(asm: Assembly) -> StepChoice:
     stiffness of its own: its slip rate is proportional to the pinion's
     velocity (rate-independent), and its force is capped at the friction limit."""
     lam = np.abs(eigenvalues(asm)).max()
-    stable = STEP_SAFETY * RK4_STABILITY / lam
+    stable = stable_step(lam)
     mesh = 1.0 / max(k.mesh_frequency for k in asm.kin.meshes.values()) / STEPS_PER_MESH_PERIOD
     f_max = natural_frequencies(asm).max()
     if stable < mesh:
@@ -81,6 +89,16 @@ def excitation_periods(asm: Assembly) -> list[tuple[float, str]]:
     for name, k in asm.kin.meshes.items():
         out.append((1.0 / k.mesh_frequency, f"mesh cycle {name}"))
     return sorted(out, reverse=True)
+
+
+def whole_periods(asm: Assembly, span: float) -> tuple[float, str, int] | None:
+    """The slowest excitation of which at least one whole period fits in
+    `span` [s]: (period [s], label, how many fit), or None."""
+    for period, label in excitation_periods(asm):
+        n = int(np.floor(span / period + 1e-9))
+        if n >= 1:
+            return period, label, n
+    return None
 
 
 @dataclass(frozen=True)

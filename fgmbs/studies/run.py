@@ -8,11 +8,12 @@ from pathlib import Path
 
 import numpy as np
 
+from fgmbs.load_sharing import omega_standard_errors
 from fgmbs.studies.cases import Case
 from fgmbs.studies.catalogue import REDUCED_DURATION, REDUCED_RUN, STUDIES, Study, reduced
 from fgmbs.studies.execute import run_sweep
 from fgmbs.studies.store import Store
-from fgmbs.studies.table import coefficient_keys, standard_errors, write_tables
+from fgmbs.studies.table import coefficient_keys, write_tables
 
 # a case outside the time-history study keeps every 8th state and the mesh forces' block means (fgmbs.solve):
 # its coefficients agree with every-step recording to 1e-5 and its memory is an eighth
@@ -55,7 +56,7 @@ def run_study(
         study, run_fixed, duration = reduced(study), dict(REDUCED_RUN), REDUCED_DURATION
     else:
         run_fixed, duration = {"solver.averaging_turns": turns}, None
-        if study.kind != "histories":  # the table needs the coefficients only: states at a tenth of the step rate
+        if study.kind != "histories":  # the table needs the coefficients only: states at an eighth of the step rate
             run_fixed["solver.record_every"] = STUDY_RECORD_EVERY
     histories = str(folder / "histories") if study.kind == "histories" else None
     per_sweep = [
@@ -131,7 +132,7 @@ def _reading(study: Study, sweeps) -> str:
         parts = []
         for key in coefficient_keys(ok):
             values = np.array([r["dlsc"].get(key, np.nan) for r in ok])
-            errors = np.array([standard_errors(r["dlsc"]).get(key, np.nan) for r in ok])
+            errors = np.array([omega_standard_errors(r["dlsc"]).get(key, np.nan) for r in ok])
             name = key.replace("Omega_", "Ω_")
             if len(ok) == 1:
                 parts.append(f"{name} = {_with_error(values[0], errors[0])}")

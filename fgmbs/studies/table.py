@@ -6,6 +6,8 @@ import csv
 import json
 from pathlib import Path
 
+from fgmbs.load_sharing import omega_standard_errors
+
 
 def coefficient_keys(rows: list[dict]) -> list[str]:
     """The Omega_<group> (and Omega_<group>_global) keys of the model's load-sharing groups, in the
@@ -13,19 +15,12 @@ def coefficient_keys(rows: list[dict]) -> list[str]:
     return list(dict.fromkeys(k for r in rows if r["status"] == "ok" for k in r["dlsc"] if k.startswith("Omega_")))
 
 
-def standard_errors(dlsc: dict) -> dict[str, float]:
-    """Omega_<group>[_global] -> its standard error (that of the pair that sets it; fgmbs.load_sharing)."""
-    out = {f"Omega_{g}": e for g, e in dlsc.get("omega_spread", {}).items()}
-    out.update({f"Omega_{g}_global": e for g, e in dlsc.get("omega_global_spread", {}).items()})
-    return out
-
-
 def flat(row: dict) -> dict:
     """One CSV record: swept values, Omega_* with their standard errors (`se_Omega_*`), every pair's mean,
     standard error and peak, with a tolerance whether it was met, pinion displacements, wall time, status."""
     out = dict(row["params"])
     dlsc = row.get("dlsc", {})
-    errors = standard_errors(dlsc)
+    errors = omega_standard_errors(dlsc)
     for key in (k for k in dlsc if k.startswith("Omega_")):
         out[key] = dlsc[key]
         out[f"se_{key}"] = errors[key]

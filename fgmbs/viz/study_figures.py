@@ -7,7 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fgmbs.studies.table import coefficient_keys, standard_errors
+from fgmbs.load_sharing import omega_standard_errors
+from fgmbs.studies.table import coefficient_keys
 
 
 def _pyplot():
@@ -39,7 +40,7 @@ def plot_sweeps(study, sweeps: list[tuple], path: str | Path) -> Path:
         for i, key in enumerate(coefficient_keys(rows)):
             style = ("--" if key.endswith("_global") else "-") + markers[i % len(markers)]
             # error bars: the standard error of each case's per-period means (none where a case averaged one period)
-            errors = [standard_errors(r["dlsc"]).get(key, np.nan) for r in ok]
+            errors = [omega_standard_errors(r["dlsc"]).get(key, np.nan) for r in ok]
             ax.errorbar(
                 x,
                 [r["dlsc"].get(key, np.nan) for r in ok],

@@ -50,7 +50,7 @@ def test_tolerance_stops_within_one_period_of_the_count_the_scatter_implies():
     asm = assemble(load_model(MODELS / "spur_pair.toml"))
     sigma, tolerance = 0.01, 0.001
     stream = AlternatingStream(asm, sigma, periods=20)
-    precision = average_to_tolerance(stream, tolerance, max_duration=1000 * stream.plan.period)
+    precision, _, _ = average_to_tolerance(stream, tolerance, max_duration=1000 * stream.plan.period)
     expected = (sigma / tolerance) ** 2
     assert precision.met and precision.standard_error < tolerance
     assert abs(precision.periods - expected) <= 1, (precision.periods, stream.advanced_to)
@@ -60,7 +60,7 @@ def test_tolerance_stops_within_one_period_of_the_count_the_scatter_implies():
 def test_tolerance_not_reached_within_max_duration_says_so():
     asm = assemble(load_model(MODELS / "spur_pair.toml"))
     stream = AlternatingStream(asm, 0.01, periods=20)
-    precision = average_to_tolerance(stream, 0.001, max_duration=50 * stream.plan.period)
+    precision, _, _ = average_to_tolerance(stream, 0.001, max_duration=50 * stream.plan.period)
     assert not precision.met and precision.periods == 50
     assert precision.standard_error == pytest.approx(0.01 / np.sqrt(49), rel=1e-9)  # 50 alternating values
 
