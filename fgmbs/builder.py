@@ -24,12 +24,10 @@ from exudyn.itemInterface import (
     LoadCoordinate,
     MarkerNodeCoordinate,
     Node1D,
-    NodePoint2D,
     NodePointGround,
     NodeRigidBody2D,
     ObjectGenericODE2,
     ObjectMass1D,
-    ObjectMassPoint2D,
     ObjectRigidBody2D,
     SensorNode,
 )
@@ -104,34 +102,6 @@ def _mesh_law(asm: Assembly, name: str, q, q_t):
     return law
 
 
-def _spline_law(law: force_laws.SplineLaw, q, q_t):
-    """Symbolic force of a floating spline on (pinion a, b, phi, slip node a, b).
-    The slip p of the elasto-plastic law is a first-order state; it is carried
-    as the velocity of a unit point mass, whose acceleration is p' (Exudyn's
-    ODE1 user functions see only their own coordinates, and the slip rate needs
-    the pinion's velocity)."""
-
-    def force(mbs, t, itemNumber, q_unsized, q_t_unsized):
-        fx, fy, dpx, dpy = force_laws.spline_support(q[0], q[1], q_t[0], q_t[1], q_t[3], q_t[4], law, SymbolicOps)
-        return esym.Vector([fx, fy, esym.Real(0.0), dpx * SLIP_MASS, dpy * SLIP_MASS])
-
-    return force
-
-
-SLIP_MASS = 1.0  # [kg] of the point whose velocity carries a spline's slip: its "force" is SLIP_MASS p'
-
-
-def add_spline_support(mbs, pinion_node: int, law: force_laws.SplineLaw, slip0, keep: list) -> int:
-    """Support the lateral coordinates of a rigid-body node by the floating
-    spline law, starting from the slip slip0 [m]; returns the slip node, whose
-    velocity is the slip."""
-    slip_node = mbs.AddNode(NodePoint2D(referenceCoordinates=[0.0, 0.0], initialVelocities=[float(p) for p in slip0]))
-    mbs.AddObject(ObjectMassPoint2D(nodeNumber=slip_node, mass=SLIP_MASS))
-    element = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[pinion_node, slip_node]))
-    keep.append(sized_force_function(mbs, element, lambda q, q_t: _spline_law(law, q, q_t), 5))
-    return slip_node
-
-
 @dataclass
 class ExudynModel:
     """An assembled Exudyn system and the handles the solver needs."""
@@ -141,16 +111,16 @@ class ExudynModel:
     assembly: Assembly
     coordinate_sensors: dict[str, int]  # body -> sensor of its node coordinates
     velocity_sensors: dict[str, int]  # body -> sensor of its node velocities
-    slip_sensors: dict[str, int]  # floating pinion -> sensor of its spline slip (slip node velocities)
+    slip_sensors: dict[str, int]  # supported body -> sensor of its support's first-order state (its node's velocities)
     node: dict[str, int]  # body -> its Exudyn node
-    slip_nodes: dict[str, int]  # floating pinion -> the node whose velocity is its spline slip
+    slip_nodes: dict[str, int]  # supported body -> the node whose velocity is its support's first-order state
     user_functions: list = field(default_factory=list)  # kept alive for Exudyn
 
 
 def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray, slip0: np.ndarray) -> ExudynModel:
     """Create the Exudyn system of a transmission with initial coordinates q0
-    and velocities v0 (both in Assembly order) and the initial slip of its
-    splines (Assembly.initial_slip)."""
+    and velocities v0 (both in Assembly order) and the first-order state of
+    its supports (Assembly.initial_slip)."""
     t = asm.transmission
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
@@ -182,13 +152,12 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray, slip0: np.ndarray) -> E
         )
         keep.append(sized_force_function(mbs, element, lambda q, q_t, n=name: _mesh_law(asm, n, q, q_t), 6))
 
-    for b in t.bearings:  # every lateral support to ground makes its own items (fgmbs.elements)
-        b.build(mbs, node[b.gear], ground_coordinate, keep)
-
-    slip_node = {
-        gear: add_spline_support(mbs, node[gear], law, slip0[2 * k : 2 * k + 2], keep)
-        for k, (gear, law) in enumerate(asm.spline_params.items())
-    }
+    slip_node = {}  # supported body -> the node that carries its support's first-order state
+    for b in asm.supports:  # every lateral support to ground makes its own items (fgmbs.elements)
+        k = asm.state_start.get(b.gear, 0)
+        state_node = b.build(mbs, node[b.gear], ground_coordinate, keep, slip0[k : k + b.state_size])
+        if b.state_size:
+            slip_node[b.gear] = state_node
 
     for s in t.shafts:  # every torsional coupling makes its own items (fgmbs.elements)
         s.build(mbs, asm, node, ground_node, keep)

@@ -48,15 +48,10 @@ def element_series(
     axial, thrust = axial_forces(asm, {name: force[:, j] for j, name in enumerate(asm.mesh_names)})
     out.update({f"mesh_axial_force.{name}": f for name, f in axial.items()})
     out.update({f"gear_thrust.{gear}": f for gear, f in thrust.items()})
-    supports = asm.support_forces(q, v)  # every lateral support to ground, of any kind
-    for b in t.bearings:
-        out[f"bearing_force.{b.gear}"] = np.stack(np.broadcast_arrays(*supports[b.gear]), axis=-1)
-    for s in t.splines:
-        j = asm.start[s.gear]
-        out[f"spline_force.{s.gear}"] = np.stack(asm.spline_forces(s.gear, q, v, slip)[:2], axis=-1)
-        out[f"spline_radius.{s.gear}"] = np.hypot(q[:, j], q[:, j + 1])
-        k = 2 * list(asm.spline_params).index(s.gear)
-        out[f"spline_slip.{s.gear}"] = slip[:, k : k + 2]
+    supports = asm.support_forces(q, v, slip)  # every lateral support to ground, of any kind: its own series
+    for b in asm.supports:
+        i, k = asm.start[b.gear], asm.state_start.get(b.gear, 0)
+        out.update(b.series(q[:, i : i + 2], supports[b.gear][:2], slip[:, k : k + b.state_size]))
     for i, s in enumerate(t.shafts):
         out[f"shaft_torque.{s.name}"] = asm.shaft_torque(i, q, v)
     return out

@@ -13,6 +13,7 @@ from scipy.integrate import solve_ivp
 
 from fgmbs.elements.bearing import Bearing
 from fgmbs.elements.shaft import Shaft
+from fgmbs.elements.spline import Spline
 from fgmbs.model.transmission import GROUND, Transmission
 from fgmbs.physics.assembly import assemble
 from fgmbs.postprocess import element_series
@@ -69,7 +70,7 @@ def simulate_compiled(t: Transmission, duration: float | None = None) -> Results
     rather than integrated wrong."""
     asm = assemble(t)
     plain_shafts = all(isinstance(s, Shaft) and s.b != GROUND and asm.kin.shaft_sense[s.name] > 0 for s in t.shafts)
-    if t.carriers or not plain_shafts or any(not isinstance(b, Bearing) for b in t.bearings):
+    if t.carriers or not plain_shafts or any(not isinstance(b, (Bearing, Spline)) for b in t.supports):
         raise ValueError(
             f"{t.source}: the compiled floor restates clearance bearings and shafts between two bodies turning alike, "
             "no other support, shafts to ground, planet pins or turning frames; use simulate_reference"
@@ -112,7 +113,9 @@ def _compiled_rhs(asm):
     table = np.zeros((len(curves), max(len(c) for c in curves)))
     for j, c in enumerate(curves):
         table[j, : len(c)] = c
-    laws = list(asm.spline_params.values())
+    bearings = [b for b in asm.supports if isinstance(b, Bearing)]
+    splines = [b for b in asm.supports if isinstance(b, Spline)]
+    laws = [s.law for s in splines]
     # each mesh acts on its two gears' six coordinates, each shaft on two rotations: index lists, not dense rows
     pairs = [asm.kin.meshes[n] for n in asm.mesh_names]
     mesh_index = np.array(
@@ -131,10 +134,10 @@ def _compiled_rhs(asm):
         np.array([len(c) for c in curves]),
         *asm._mesh_cycle,
         *asm._mesh_law,
-        np.array([asm.start[b.gear] + j for b in tr.bearings for j in range(2)], dtype=np.int64),
-        *(np.array([getattr(b, key)[j] for b in tr.bearings for j in range(2)]) for key in ("stiffness", "damping")),
-        np.array([b.clearance for b in tr.bearings for _ in range(2)]),
-        np.array([asm.start[g] for g in asm.spline_params], dtype=np.int64),
+        np.array([asm.start[b.gear] + j for b in bearings for j in range(2)], dtype=np.int64),
+        *(np.array([getattr(b, key)[j] for b in bearings for j in range(2)]) for key in ("stiffness", "damping")),
+        np.array([b.clearance for b in bearings for _ in range(2)]),
+        np.array([asm.start[s.gear] for s in splines], dtype=np.int64),
         np.array([[getattr(law, f) for f in law._fields] for law in laws]).reshape(len(laws), 8),
         np.array([[asm.rotation(sh.a), asm.rotation(sh.b)] for sh in shafts], dtype=np.int64).reshape(len(shafts), 2),
         np.array([[sh.stiffness, sh.damping] for sh in shafts]).reshape(len(shafts), 2),

@@ -214,11 +214,13 @@ class Simulation:
             )
 
     def _mechanical_coordinates(self, size: int) -> list[int]:
-        """Exudyn ODE2 indices without the spline slips, which are first-order
-        states carried as point-mass velocities (no stiffness of their own)."""
+        """Exudyn ODE2 indices without the supports' first-order states (a
+        spline's slip), carried as point-mass velocities (no stiffness of
+        their own)."""
         slip = set()
-        for node in self.model.slip_nodes.values():
-            slip.update(self.model.mbs.GetNodeODE2Index(node) + j for j in range(2))
+        for gear, node in self.model.slip_nodes.items():
+            first = self.model.mbs.GetNodeODE2Index(node)
+            slip.update(first + j for j in range(self.asm.support(gear).state_size))
         return [i for i in range(size) if i not in slip]
 
     def _monitor(self, mbs_, time_now) -> bool:
@@ -305,7 +307,7 @@ class Simulation:
 
     def _collect(self, first: bool, steps: int) -> tuple:
         """This chunk's sensor data: time [s], coordinates and velocities in
-        Assembly order, the slip of every spline [m], the added sensors. Each
+        Assembly order, the supports' first-order state (a spline's slip [m]), the added sensors. Each
         chunk's first sample repeats the last one of the chunk before."""
         mbs, asm = self.model.mbs, self.asm
         skip = 0 if first else 1
@@ -322,8 +324,9 @@ class Simulation:
             q[:, i : i + width] = data[:, 1:]
             v[:, i : i + width] = vel[:, 1:]
         slip = np.zeros((len(time), asm.slip_size))
-        for k, gear in enumerate(asm.spline_params):
-            slip[:, 2 * k : 2 * k + 2] = mbs.GetSensorStoredData(self.model.slip_sensors[gear])[skip:, 1:3]
+        for gear, sensor in self.model.slip_sensors.items():
+            k, size = asm.state_start[gear], asm.support(gear).state_size
+            slip[:, k : k + size] = mbs.GetSensorStoredData(sensor)[skip:, 1 : 1 + size]
         extra = {name: mbs.GetSensorStoredData(i)[skip:, 1:] for name, i in self.extra_sensors.items()}
         expected = steps + (1 - skip)
         if len(time) < expected - 1 and not self._failure:  # Exudyn skipped samples (a step near its resolution)

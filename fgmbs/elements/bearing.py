@@ -51,7 +51,7 @@ class Bearing(Support):
         """k b_d sign(u): the clearance taken up on the side the bearing is loaded, whatever |u|."""
         return np.array(self.stiffness) * self.clearance * np.sign(u)
 
-    def build(self, mbs, node, ground_coordinate, keep):
+    def build(self, mbs, node, ground_coordinate, keep, state0=()):
         """Exudyn's built-in linear connector per coordinate, given the symbolic dead-zone law where there is a
         clearance (without one the built-in law is the same law, compiled)."""
         from exudyn.itemInterface import MarkerNodeCoordinate, ObjectConnectorCoordinateSpringDamper

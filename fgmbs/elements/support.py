@@ -1,10 +1,11 @@
 """What a kind of lateral support to ground is: one module per kind
 (fgmbs.elements.bearing, ...) owns its model-file table, its element class
 with its force law (written once for the numpy and the symbolic backend, as
-fgmbs.physics.force_laws does), its linearisation, the Exudyn items it makes
-and the result series it names; `fgmbs.elements.SUPPORT_KINDS` lists them,
-and the loader, the assembly, the builder, the post-processing and the
-playback loop over that list."""
+fgmbs.physics.force_laws does), its first-order state if its law has one (a
+spline's slip), its linearisation, the Exudyn items it makes and the result
+series and plots it names; `fgmbs.elements.SUPPORT_KINDS` lists them, and
+the loader, the assembly, the builder, the post-processing and the playback
+loop over that list."""
 
 from __future__ import annotations
 
@@ -22,16 +23,42 @@ class Support:
     u_b) to ground. A kind's frozen dataclass derives from it and gives
     `force`; `tangent` and `static_offset` default to the numerical
     linearisation of that law, `build` to an Exudyn force element that
-    compiles it."""
+    compiles it. A kind whose law has a first-order state (state_size > 0)
+    gives `force_and_rate` and `initial_state` instead of `force`."""
 
     gear: str
     table = ""  # its kind's model-file table, which names it in results and modal energy shares
     linear_law: bool = False  # a law with one tangent everywhere (the static state then needs no Newton iteration)
     isotropic: bool = True  # the same law in every direction across the axis (a radial law): it may turn with a frame
+    state_size = 0  # length of its first-order state (Assembly's `slip`, in support order)
 
     def force(self, ua, ub, va, vb, ops=NumpyOps):
         """Reaction (F_a, F_b) against the displacement [N] (the generalised force on the coordinates is its negative)."""
         raise NotImplementedError
+
+    def force_and_rate(self, ua, ub, va, vb, state=(), ops=NumpyOps):
+        """Reaction (F_a, F_b) [N] and the rate of the first-order state (a tuple of state_size entries; () for a
+        law without one)."""
+        return (*self.force(ua, ub, va, vb, ops), ())
+
+    def initial_state(self, u: np.ndarray) -> np.ndarray:
+        """The first-order state at the start, with the body at u [m]."""
+        return np.zeros(self.state_size)
+
+    def bound(self, kin) -> Support:
+        """The element with what its law takes from the nominal kinematics (fgmbs.physics.kinematics); most take
+        nothing."""
+        return self
+
+    def series(self, u: np.ndarray, reaction: tuple, state: np.ndarray) -> dict[str, np.ndarray]:
+        """Result series over time from the body's lateral displacement u (samples x 2) [m], the reaction and the
+        first-order state (samples x state_size): its force, `bearing_force.GEAR` (samples x 2) [N]."""
+        return {f"bearing_force.{self.gear}": np.stack(np.broadcast_arrays(*reaction), axis=-1)}
+
+    def plots(self, results, axes: tuple[str, str]) -> dict[str, np.ndarray]:
+        """The playback's plots of the element: entity path -> samples, from its result series."""
+        force = results[f"bearing_force.{self.gear}"]
+        return {f"plots/bearing_force/{self.gear}/{axis}": force[:, j] for j, axis in enumerate(axes)}
 
     @classmethod
     def batch_force(cls, elements: list, ua, ub, va, vb):
@@ -56,8 +83,9 @@ class Support:
         k, _ = self.tangent(u)
         return k @ u - np.array(self.force(*u, 0.0, 0.0))
 
-    def build(self, mbs, node: int, ground_coordinate: int, keep: list) -> None:
-        """Exudyn items of the law: a massless ObjectGenericODE2 on the body's node with the law compiled."""
+    def build(self, mbs, node: int, ground_coordinate: int, keep: list, state0=()) -> int | None:
+        """Exudyn items of the law, the first-order state starting at state0; returns the node that carries the
+        state (None without one). Here: a massless ObjectGenericODE2 on the body's node with the law compiled."""
         from exudyn.itemInterface import ObjectGenericODE2
 
         from fgmbs.builder import SymbolicOps, sized_force_function, symbolic_vector
@@ -83,3 +111,4 @@ class SupportKind:
     schema: dict[str, Key]  # its keys (the SI names of the keys are the element's fields)
     make: Callable[[dict], Support]  # the element from the table's values in SI
     check: Callable[[dict], tuple[str, str] | None] = field(default=lambda d: None)  # (key, problem) or None
+    carriers: bool = True  # a carrier may have one (else gears only)

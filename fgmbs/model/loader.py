@@ -37,7 +37,6 @@ from fgmbs.model.transmission import (
     Planet,
     Rotor,
     SolverSettings,
-    Spline,
     StiffnessCurve,
     Transmission,
 )
@@ -49,7 +48,7 @@ STIFFNESS_KINDS = ("ltca", "table", "constant", "rectangular")
 KNOB_MODES = ("set", "scale")
 SUPPORT_TABLES = tuple(kind.table for kind in SUPPORT_KINDS)  # lateral supports to ground, one table per kind
 COUPLING_TABLES = tuple(kind.table for kind in COUPLING_KINDS)  # torsional couplings, one table per kind
-LIST_TABLES = ("gear", "carrier", "rotor", "mesh", *SUPPORT_TABLES, "spline", *COUPLING_TABLES, "load_sharing")
+LIST_TABLES = ("gear", "carrier", "rotor", "mesh", *SUPPORT_TABLES, *COUPLING_TABLES, "load_sharing")
 CENTRE_TOLERANCE = 0.01 * units.MM  # [m] allowed mismatch of a centre distance and the pitch radii
 # plausibility warnings: a value this far from its reference is more likely a slip (a unit, a decimal point) than
 # meant; a unit slip of mass or inertia is a factor of 1000 or more, a real gear body (hub, web, shaft) well inside 10
@@ -344,28 +343,6 @@ SCHEMA: dict[str, dict[str, Key]] = {
         ),
         "source": Key("str", default="", doc="where the curve comes from, for reports"),
     },
-    "spline": {
-        "gear": Key("str", doc="the floating pinion it supports (one support per gear)"),
-        "stiffness_N_per_m": Key(
-            "float", 1.0, check=POSITIVE, expect="a positive bending stiffness", doc="shaft bending stiffness k_w"
-        ),
-        "damping_N_s_per_m": Key("vec2", 1.0, check=NONNEG, expect="two dampings >= 0", doc="c_wx, c_wy"),
-        "clearance_um": Key("float", units.UM, check=NONNEG, expect="a floating range S2 >= 0", doc="floating range"),
-        "friction_coefficient": Key(
-            "float", 1.0, check=NONNEG, expect="a friction coefficient >= 0", doc="tau_0 of the spline teeth"
-        ),
-        "spline_radius_mm": Key(
-            "float", units.MM, check=POSITIVE, expect="a positive radius", doc="turns the shaft torque into F_N"
-        ),
-        "friction_damping_N_s_per_m": Key("float", 1.0, check=NONNEG, expect="a damping >= 0", doc="c_m"),
-        "transition_um": Key(
-            "float",
-            units.UM,
-            check=POSITIVE,
-            expect="a positive width of the stop's ramp",
-            doc="width of the ramp where the stop of the floating range engages",
-        ),
-    },
     "load_sharing": {
         "name": Key("str", doc="unique group name"),
         "pairs": Key("strs", doc="meshes whose load-sharing coefficients are compared"),
@@ -389,7 +366,6 @@ TABLE_DOCS = {
     "rotor": "a purely torsional inertia (prime mover, load)",
     "mesh": "a gear pair; the driver is upstream in the power flow",
     "stiffness": "mesh stiffness over one mesh cycle, the inline table `stiffness = {...}` of a [[mesh]]",
-    "spline": "floating spline support of a pinion",
     "load_sharing": "a group of meshes whose load-sharing coefficients are compared",
     "knobs": "named study knobs, one table [knobs.NAME] each: dotted model keys set (or scaled) together",
     "knob": "one study knob [knobs.NAME]",
@@ -534,7 +510,7 @@ def _locate(raw: dict, dotted: str, source: str) -> tuple[dict, str]:
     if parts[0] in LIST_TABLES:
         if not rest:
             raise ModelError(f"{source}: key '{dotted}': name the item, e.g. '{parts[0]}.NAME.KEY'")
-        ident = "gear" if parts[0] in (*SUPPORT_TABLES, "spline") else "name"
+        ident = "gear" if parts[0] in SUPPORT_TABLES else "name"
         matches = [item for item in node if str(item.get(ident)) == rest[0]]
         if not matches:
             names = ", ".join(str(item.get(ident)) for item in node)
@@ -724,25 +700,23 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
             d["stiffness_phase"],
         )
     _place_by_mates(r, gears, mates, meshes)
-    bearings, splines, supports = [], [], {}
-    kinds = [(k.table, bearings, k.make, k.check) for k in SUPPORT_KINDS]
-    kinds.append(("spline", splines, lambda d: Spline(**{**d, "damping": tuple(d["damping"])}), lambda d: None))
-    for table, out, make, check in kinds:
-        for i, raw_item in enumerate(items(table)):
-            where = f"[[{table}]] #{i + 1}"
-            d = r.table(raw_item, table, where)
-            body(d["gear"], f"{where} key 'gear'", list(gears) + (list(carriers) if table != "spline" else []))
-            if d["gear"] in supports:
+    supports, supported = [], {}
+    for kind in SUPPORT_KINDS:
+        for i, raw_item in enumerate(items(kind.table)):
+            where = f"[[{kind.table}]] #{i + 1}"
+            d = r.table(raw_item, kind.table, where)
+            body(d["gear"], f"{where} key 'gear'", list(gears) + (list(carriers) if kind.carriers else []))
+            if d["gear"] in supported:
                 r.fail(
                     f"{where} key 'gear'",
-                    f"'{d['gear']}' already has a lateral support, {supports[d['gear']]}; give each gear exactly one "
-                    f"of {', '.join(f'[[{t}]]' for t in (*SUPPORT_TABLES, 'spline'))}",
+                    f"'{d['gear']}' already has a lateral support, {supported[d['gear']]}; give each gear exactly one "
+                    f"of {', '.join(f'[[{t}]]' for t in SUPPORT_TABLES)}",
                 )
-            problem = check(d)
+            problem = kind.check(d)
             if problem:
                 r.fail(f"{where} key '{problem[0]}'", problem[1])
-            supports[d["gear"]] = where
-            out.append(make(d))
+            supported[d["gear"]] = where
+            supports.append(kind.make(d))
     shafts, shaft_names = [], {}  # every coupling kind: one name space
     for kind in COUPLING_KINDS:
         for i, s in enumerate(items(kind.table)):
@@ -791,8 +765,7 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
         gears=gears,
         rotors=rotors,
         meshes=meshes,
-        bearings=tuple(bearings),
-        splines=tuple(splines),
+        supports=tuple(supports),
         shafts=tuple(shafts),
         operating=operating,
         solver=SolverSettings(**solver),
@@ -913,7 +886,7 @@ def _check_stages(r: _Reader, t: Transmission) -> None:
                         f"planet '{p.gear}' cannot be assembled at {np.degrees(p.angle):g} deg: (z_s + z_r) psi / "
                         f"360 = {turns:.4g} is not whole{equal}; choose tooth counts or pin angles that fit",
                     )
-        for b in t.bearings:
+        for b in t.supports:
             if frame.get(b.gear) == c.name and not b.isotropic:
                 r.fail(
                     f"[[{b.table}]] '{b.gear}'",
@@ -1108,7 +1081,7 @@ def _check_topology(r: _Reader, t: Transmission) -> None:
         problem = problem or check_helix_hands(t.gears[mesh.driver], t.gears[mesh.driven])
         if problem:
             r.fail(f"[[mesh]] '{mesh.name}'", problem)
-    supported = {b.gear for b in t.bearings} | {s.gear for s in t.splines}  # at most one each (_build)
+    supported = {b.gear for b in t.supports}  # at most one each (_build)
     supported |= {p.gear for c in t.carriers.values() for p in c.planets}  # on their pins
     planet_of = {p.gear: c.name for c in t.carriers.values() for p in c.planets}
     for gear in t.gears:
@@ -1125,7 +1098,7 @@ def _check_topology(r: _Reader, t: Transmission) -> None:
         if gear not in supported:
             r.fail(
                 f"[[{'carrier' if gear in t.carriers else 'gear'}]] '{gear}'",
-                f"has no lateral support; give it one of {', '.join(f'[[{t}]]' for t in (*SUPPORT_TABLES, 'spline'))} "
+                f"has no lateral support; give it one of {', '.join(f'[[{t}]]' for t in SUPPORT_TABLES)} "
                 "(a gear with no path to ground cannot carry load)",
             )
     links = [(m.driver, m.driven) for m in t.meshes.values()] + [(s.a, s.b) for s in t.shafts]

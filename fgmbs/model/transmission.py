@@ -168,22 +168,6 @@ class Mesh:
 
 
 @dataclass(frozen=True)
-class Spline:
-    """Floating spline support of a pinion: the shaft bends elastically about
-    the point where the spline sticks, the spline slides at the friction
-    limit, and the shaft bends again beyond the floating range."""
-
-    gear: str
-    stiffness: float  # shaft bending stiffness k_w [N/m]
-    damping: tuple[float, float]  # c_wx, c_wy [N s/m]
-    clearance: float  # S2 [m]
-    friction_coefficient: float  # tau_0
-    spline_radius: float  # pitch radius of the spline teeth, turns shaft torque into F_N [m]
-    friction_damping: float  # c_m [N s/m]
-    transition: float  # width of the C1 ramp where the stop of the floating range engages [m]
-
-
-@dataclass(frozen=True)
 class Operating:
     input_body: str
     output_body: str
@@ -224,8 +208,7 @@ class Transmission:
     gears: dict[str, Gear]
     rotors: dict[str, Rotor]
     meshes: dict[str, Mesh]
-    bearings: tuple[Support, ...]  # every lateral support to ground, of any kind in fgmbs.elements.SUPPORT_KINDS
-    splines: tuple[Spline, ...]
+    supports: tuple[Support, ...]  # every lateral support to ground, of any kind in fgmbs.elements.SUPPORT_KINDS
     shafts: tuple[Coupling, ...]  # every torsional coupling, of any kind in fgmbs.elements.COUPLING_KINDS
     operating: Operating
     solver: SolverSettings

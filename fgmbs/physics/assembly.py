@@ -29,33 +29,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fgmbs.model.transmission import GROUND, RunError, Spline, Transmission
+from fgmbs.model.transmission import GROUND, RunError, Transmission
 from fgmbs.physics import force_laws
 from fgmbs.physics.errors import ErrorExcitation, mesh_error
 from fgmbs.physics.kinematics import Kinematics, kinematics
 from fgmbs.physics.mesh_phasing import mesh_phasing
 from fgmbs.physics.stiffness_curve import periodic_interp
-
-
-def spline_parameters(spline: Spline, kin: Kinematics) -> force_laws.SplineLaw:
-    """The spline law of a floating pinion (force_laws.spline_support).
-
-    F_N = nominal pinion torque / spline pitch radius is the normal force on
-    the spline teeth and tau_0 F_N the friction limit; the shaft bends
-    elastically about the stick point up to S1 = tau_0 F_N / k_w, where the
-    bending force reaches that limit (decision, spec section 3)."""
-    normal_force = kin.nominal_torque[spline.gear] / spline.spline_radius
-    friction = spline.friction_coefficient * normal_force
-    return force_laws.SplineLaw(
-        spline.stiffness,
-        spline.damping[0],
-        spline.damping[1],
-        friction / spline.stiffness,
-        spline.clearance,
-        friction,
-        spline.friction_damping,
-        spline.transition,
-    )
 
 
 @dataclass(frozen=True)
@@ -80,7 +59,9 @@ class Assembly:
     mass: np.ndarray  # diagonal of M [kg or kg m^2]
     mesh_vector: dict[str, np.ndarray]  # transverse mesh deflection = vector . q
     mesh_error: dict[str, ErrorExcitation]
-    spline_params: dict[str, force_laws.SplineLaw]  # floating pinion -> its law; slip state in this order
+    # every lateral support with what its law takes from the kinematics (Support.bound), in model order; the
+    # first-order state `slip` is theirs in this order (a spline's slip)
+    supports: tuple
     # (carrier, planet) -> radial and tangential pin deflection = row . q - pin error [m]
     pin_vectors: dict[tuple[str, str], np.ndarray]
     # body in a turning frame -> its gyroscopic matrix G, centripetal stiffness and centrifugal load (n, n), (n, n), (n,)
@@ -111,9 +92,14 @@ class Assembly:
         )
         self._static = None  # the loaded static state, once computed (static_state)
         self._support_groups = {}  # support class -> (its elements, index of their first lateral coordinate)
-        for kind in dict.fromkeys(type(b) for b in t.bearings):
-            elements = [b for b in t.bearings if type(b) is kind]
+        for kind in dict.fromkeys(type(b) for b in self.supports):
+            elements = [b for b in self.supports if type(b) is kind]
             self._support_groups[kind] = (elements, np.array([self.start[b.gear] for b in elements], dtype=int))
+        self.state_start, size = {}, 0  # supported body -> index of its support's first-order state in `slip`
+        for b in self.supports:
+            if b.state_size:
+                self.state_start[b.gear], size = size, size + b.state_size
+        self.slip_size = size  # length of the first-order state
         self._nonlinear_couplings = [s for s in t.shafts if not s.linear_law]
         self._linear_damping, self._linear_stiffness = self._linear_law_matrices()
 
@@ -121,22 +107,18 @@ class Assembly:
     def n(self) -> int:
         return len(self.dof_names)
 
-    @property
-    def slip_size(self) -> int:
-        """Length of the first-order state: the slip (x, y) of every floating spline [m]."""
-        return 2 * len(self.spline_params)
-
     def initial_slip(self, q: np.ndarray) -> np.ndarray:
-        """Slip of every spline at the start: the pinion sticks where it starts,
-        its shaft bent by at most the elastic range S1 (return mapping of the
-        elasto-plastic law) [m]."""
+        """The supports' first-order state at the start, with the bodies at q (Support.initial_state)."""
         p = np.zeros(self.slip_size)
-        for k, (gear, law) in enumerate(self.spline_params.items()):
-            u = q[self.start[gear] : self.start[gear] + 2]
-            r = np.hypot(*u)
-            if r > law.stick_limit:
-                p[2 * k : 2 * k + 2] = u * (1.0 - law.stick_limit / r)
+        for b in self.supports:
+            if b.state_size:
+                k, i = self.state_start[b.gear], self.start[b.gear]
+                p[k : k + b.state_size] = b.initial_state(q[i : i + 2])
         return p
+
+    def support(self, gear: str):
+        """The (bound) lateral support of a body."""
+        return next(b for b in self.supports if b.gear == gear)
 
     def width(self, body: str) -> int:
         """How many coordinates a body has: a gear's or carrier's three, a rotor's one."""
@@ -172,23 +154,23 @@ class Assembly:
         x, x_dot, stiffness = self.mesh_states(t, q, v)
         return force_laws.mesh_force(x, x_dot, stiffness, *self._mesh_law)
 
-    def support_forces(self, q, v) -> dict[str, tuple]:
-        """Reaction (F_a, F_b) of every lateral support to ground [N], by
-        supported body, each by its kind's law (fgmbs.elements), a kind's
-        elements at once."""
+    def support_forces(self, q, v, slip) -> dict[str, tuple]:
+        """Reaction (F_a, F_b) of every lateral support to ground [N] and the
+        rate of its first-order state (a tuple, () for a law without one), by
+        supported body, each by its kind's law (fgmbs.elements); the elements
+        of a kind without state at once. slip: the first-order state (last
+        axis)."""
         out = {}
         for kind, (elements, i) in self._support_groups.items():
+            if kind.state_size:
+                for e, j in zip(elements, i):
+                    k = self.state_start[e.gear]
+                    state = tuple(slip[..., k + m] for m in range(e.state_size))
+                    out[e.gear] = e.force_and_rate(q[..., j], q[..., j + 1], v[..., j], v[..., j + 1], state)
+                continue
             fa, fb = kind.batch_force(elements, q[..., i], q[..., i + 1], v[..., i], v[..., i + 1])
-            out.update({e.gear: (fa[..., j], fb[..., j]) for j, e in enumerate(elements)})
+            out.update({e.gear: (fa[..., j], fb[..., j], ()) for j, e in enumerate(elements)})
         return out
-
-    def spline_forces(self, gear: str, q, v, slip):
-        """Support force on a floating pinion (Fa, Fb) [N] and the rate of its
-        slip [m/s], from the state and the slip of every spline (last axis)."""
-        i, k = self.start[gear], 2 * list(self.spline_params).index(gear)
-        return force_laws.spline_support(
-            q[..., i], q[..., i + 1], v[..., i], v[..., i + 1], slip[..., k], slip[..., k + 1], self.spline_params[gear]
-        )
 
     def shaft_torque(self, index: int, q, v):
         """Torque coupling `index` carries from end a to end b [N m], by its kind's law."""
@@ -197,16 +179,15 @@ class Assembly:
         return s.torque(q @ c, v @ c)
 
     def generalised_force(self, t: float, q: np.ndarray, v: np.ndarray, slip: np.ndarray):
-        """Sum of all element forces and loads on the coordinates, and the slip
-        rate of every spline (1-D state)."""
+        """Sum of all element forces and loads on the coordinates, and the rate
+        of the supports' first-order state (1-D state)."""
         f = self.load - self.mesh_forces(t, q, v) @ self.mesh_matrix
-        for gear, (fa, fb) in self.support_forces(q, v).items():
-            f[self.start[gear] : self.start[gear] + 2] -= (fa, fb)
         slip_rate = np.zeros(self.slip_size)
-        for k, gear in enumerate(self.spline_params):
-            j = self.start[gear]
-            fa, fb, slip_rate[2 * k], slip_rate[2 * k + 1] = self.spline_forces(gear, q, v, slip)
-            f[j : j + 2] += (fa, fb)
+        for gear, (fa, fb, rate) in self.support_forces(q, v, slip).items():
+            f[self.start[gear] : self.start[gear] + 2] -= (fa, fb)
+            if rate:
+                k = self.state_start[gear]
+                slip_rate[k : k + len(rate)] = rate
         for s in self._nonlinear_couplings:
             c = self.shaft_vector(s)
             f -= s.torque(q @ c, v @ c) * c
@@ -216,31 +197,25 @@ class Assembly:
 
     def element_matrices(self, q: np.ndarray | None = None) -> list[LinearElement]:
         """The linearised contribution of every element about full contact with
-        mean mesh stiffness, sticking splines (bending k_w about the stick
-        point) and every lateral support at its tangent about the state q
-        (None: the loaded static state; a bearing with clearance: its k,
-        whatever the state): what `linear_matrices` sums, and what the strain
-        and dissipated energy of a mode are split by."""
+        mean mesh stiffness and every lateral support at its tangent about
+        the state q (None: the loaded static state; a bearing with clearance:
+        its k, whatever the state; a spline: sticking, bending k_w about the
+        stick point): what `linear_matrices` sums, and what the strain and
+        dissipated energy of a mode are split by."""
         n, t = self.n, self.transmission
         out = []
         for name, vec in self.mesh_vector.items():
             c = vec * self.kin.meshes[name].cos_beta_b
             mesh = t.meshes[name]
             out.append(LinearElement("mesh", name, mesh.damping * np.outer(c, c), mesh.stiffness.mean * np.outer(c, c)))
-        if q is None and (t.bearings or self._nonlinear_couplings):  # laws with a tangent that may depend on it
+        if q is None and (self.supports or self._nonlinear_couplings):  # laws with a tangent that may depend on it
             q = self.static_state()
-        for b in t.bearings:
+        for b in self.supports:
             i = self.start[b.gear]
             k, c = b.tangent(q[i : i + 2])
             k_mat, c_mat = np.zeros((n, n)), np.zeros((n, n))
             k_mat[i : i + 2, i : i + 2], c_mat[i : i + 2, i : i + 2] = k, c
             out.append(LinearElement(b.table, b.gear, c_mat, k_mat))
-        for s in t.splines:
-            c_mat, k_mat = np.zeros((n, n)), np.zeros((n, n))
-            for j in range(2):
-                k_mat[self.start[s.gear] + j, self.start[s.gear] + j] = s.stiffness
-                c_mat[self.start[s.gear] + j, self.start[s.gear] + j] = s.damping[j]
-            out.append(LinearElement("spline", s.gear, c_mat, k_mat))
         out += self.linear_law_elements()
         for s in t.shafts:
             if not s.linear_law:  # a nonlinear coupling at its tangent about the state's twist
@@ -310,10 +285,10 @@ class Assembly:
         q = np.zeros(self.n)
         _, _, k_mat = self.linear_matrices(q)
         q = np.linalg.lstsq(k_mat, self.load + offset, rcond=None)[0]
-        linear = all(b.linear_law for b in (*t.bearings, *t.shafts))
+        linear = all(b.linear_law for b in (*self.supports, *t.shafts))
         for step in range(3 if linear else STATIC_ITERATIONS):
             shift = offset.copy()
-            for b in t.bearings:
+            for b in self.supports:
                 i = self.start[b.gear]
                 shift[i : i + 2] += b.static_offset(q[i : i + 2])
             for s in self._nonlinear_couplings:
@@ -401,7 +376,7 @@ def assemble(t: Transmission, kin: Kinematics | None = None) -> Assembly:
         np.array(mass),
         vectors,
         {name: mesh_error(t, kin, name) for name in t.meshes},
-        {s.gear: spline_parameters(s, kin) for s in t.splines},
+        tuple(b.bound(kin) for b in t.supports),
         pins,
         frame_terms,
         load,

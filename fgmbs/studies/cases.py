@@ -107,7 +107,7 @@ def evaluate(case: Case) -> dict:
             "mean_um": float(results[f"spline_radius.{g}"][inside].mean() * 1e6),
             "max_um": float(results[f"spline_radius.{g}"][inside].max() * 1e6),
         }
-        for g in (s.gear for s in t.splines)
+        for g in (s.gear for s in t.supports if s.table == "spline")
     }
     return {
         **row,

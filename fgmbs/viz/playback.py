@@ -366,18 +366,9 @@ def record(
                 indexes=index,
                 columns=rr.Scalars.columns(scalars=results[f"dlsc.{name}"][::stride]),
             )
-    for b in t.bearings:
-        force = results[f"bearing_force.{b.gear}"][::stride]
-        for j, axis in enumerate(t.lateral_bodies[b.gear].lateral_dofs):
-            rec.send_columns(
-                f"plots/bearing_force/{b.gear}/{axis}", indexes=index, columns=rr.Scalars.columns(scalars=force[:, j])
-            )
-    for s in t.splines:
-        rec.send_columns(
-            f"plots/spline_radius/{s.gear}",
-            indexes=index,
-            columns=rr.Scalars.columns(scalars=results[f"spline_radius.{s.gear}"][::stride] * 1e6),
-        )
+    for b in t.supports:  # each kind names its own plots
+        for entity, values in b.plots(results, t.lateral_bodies[b.gear].lateral_dofs).items():
+            rec.send_columns(entity, indexes=index, columns=rr.Scalars.columns(scalars=values[::stride]))
     for name in (k.removeprefix("sensor.") for k in results.series if k.startswith("sensor.")):
         values = results[f"sensor.{name}"][::stride]
         columns = {"": values} if values.ndim == 1 else {f"/{j}": values[:, j] for j in range(values.shape[1])}

@@ -27,8 +27,8 @@ def without_damping(path) -> dict:
     t = load_model(path)
     return {
         **{f"mesh.{n}.damping_N_s_per_m": 0.0 for n in t.meshes},
-        **{f"bearing.{b.gear}.damping_N_s_per_m": [0.0, 0.0] for b in t.bearings},
-        **{f"spline.{s.gear}.damping_N_s_per_m": [0.0, 0.0] for s in t.splines},
+        **{f"bearing.{b.gear}.damping_N_s_per_m": [0.0, 0.0] for b in t.supports if b.table == "bearing"},
+        **{f"spline.{s.gear}.damping_N_s_per_m": [0.0, 0.0] for s in t.supports if s.table == "spline"},
         **{f"shaft.{s.name}.damping_Nm_s_per_rad": 0.0 for s in t.shafts},
     }
 
@@ -119,7 +119,7 @@ def test_symmetric_machine_has_a_double_mode_of_its_floating_pinions():
     t, _, found = analysed(REFERENCE, SYMMETRIC)
     double = [m for m in found if m.multiplicity == 2]
     assert len(double) == 2
-    pinion, spline = t.gears["O4"], t.splines[0]
+    pinion, spline = t.gears["O4"], next(s for s in t.supports if s.table == "spline")
     k, c = spline.stiffness, spline.damping[0]
     for m in double:
         assert m.undamped_frequency_Hz == pytest.approx(np.sqrt(k / pinion.mass) / (2 * np.pi), rel=1e-9)
@@ -137,7 +137,7 @@ def test_spur_pair_torsional_mode_is_the_two_inertia_formula():
     t, asm, found = analysed(SPUR_PAIR, {"bearing_stiffness_factor": 1e4})
     mesh = asm.kin.meshes["12"]
     k = t.meshes["12"].stiffness.mean
-    k_series = 1.0 / (1.0 / k + sum(1.0 / b.stiffness[0] for b in t.bearings))
+    k_series = 1.0 / (1.0 / k + sum(1.0 / b.stiffness[0] for b in t.supports if b.table == "bearing"))
     inertia_term = mesh.lever_driver**2 / t.gears["pinion"].inertia + mesh.lever_driven**2 / t.gears["gear"].inertia
     torsional = [m for m in found if m.kind == "torsional"]
     assert len(torsional) == 1

@@ -38,7 +38,7 @@ def test_pinion_below_the_friction_limit_stays_put(no_errors):
     asm = assemble(no_errors.transmission)
     for gear in PINIONS:
         force = np.hypot(*averaged(no_errors, f"spline_force.{gear}").T)
-        assert force.max() < asm.spline_params[gear].friction  # the case: imbalance below tau_0 F_N
+        assert force.max() < asm.support(gear).law.friction  # the case: imbalance below tau_0 F_N
         radius = averaged(no_errors, f"spline_radius.{gear}")
         assert np.ptp(radius) < 0.1e-6, gear  # issue: drift under 0.1 um over one O10 turn
         assert np.all(no_errors.results[f"spline_slip.{gear}"] == 0.0), gear  # not a nanometre of slip
@@ -52,7 +52,7 @@ def test_pinion_above_the_friction_limit_floats(reference_model_path, no_errors)
         **NO_ERRORS,
         **{"spline.O4.friction_coefficient": 0.01, "spline.O5.friction_coefficient": 0.01},
     )
-    limit = assemble(floating.transmission).spline_params["O5"].friction
+    limit = assemble(floating.transmission).support("O5").law.friction
     moved = floating.results["spline_radius.O5"][-1] - no_errors.results["spline_radius.O5"][-1]
     assert abs(moved) > 1e-6  # floated by micrometres, not nanometres
     force = np.hypot(*averaged(floating, "spline_force.O5").T)

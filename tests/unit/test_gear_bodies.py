@@ -142,7 +142,7 @@ def test_a_gear_placed_by_mates_makes_the_same_model(tmp_path, spur_pair_path):
     for name, gear in by_centre.gears.items():
         for field in dataclasses.fields(gear):
             assert np.array_equal(getattr(by_mates.gears[name], field.name), getattr(gear, field.name)), field.name
-    assert by_mates.meshes == by_centre.meshes and by_mates.bearings == by_centre.bearings
+    assert by_mates.meshes == by_centre.meshes and by_mates.supports == by_centre.supports
     # 90 degrees: from the pinion's first lateral axis (x) towards its second (y)
     turned = load_quietly(variant(tmp_path, spur_pair_path, (GEAR_CENTRE, 'mates = ["pinion", 90.0]')))
     assert turned.gears["gear"].centre == pytest.approx([0.0, 0.09, 0.0], abs=1e-15)

@@ -128,7 +128,7 @@ def test_knobs_map_to_their_model_keys(reference_model_path):
     )
     assert t.meshes["12"].backlash == t.meshes["13"].backlash == 0.0
     assert t.meshes["610"].backlash == base.meshes["610"].backlash
-    assert t.bearings[0].stiffness[0] == pytest.approx(0.5 * base.bearings[0].stiffness[0])
+    assert t.supports[0].stiffness[0] == pytest.approx(0.5 * base.supports[0].stiffness[0])
     assert {s.name: s.stiffness for s in t.shafts}["35"] == 2e6
     assert t.gears["O1"].mass == 13.0
     assert t.content_hash != base.content_hash

@@ -75,6 +75,6 @@ def test_the_static_state_converges_from_light_to_heavy_load(model, power_W):
     i = asm.start["gear"]
     force = asm.kin.nominal_force["12"]
     assert np.hypot(*asm.static_state()[i : i + 2]) == pytest.approx(CLEARANCE + (force / K_H) ** (2 / 3), rel=1e-9)
-    bearing = asm.transmission.bearings[1]
+    bearing = asm.transmission.supports[1]
     k, _ = bearing.tangent(np.array([1e-6, 2e-6]))  # inside the 5 um clearance
     assert k[0, 0] == k[1, 1] and k[0, 1] == 0.0

@@ -1,5 +1,5 @@
 """The floating-spline friction law in Exudyn, as the builder makes it
-(fgmbs.builder.add_spline_support), on a block: a force below the friction
+(fgmbs.elements.spline.add_spline_support), on a block: a force below the friction
 limit is held without creep, a force above it slides the block with the
 Coulomb force, and a stick-slip oscillator follows its analytic motion."""
 
@@ -16,7 +16,7 @@ from exudyn.itemInterface import (
     SensorNode,
 )
 
-from fgmbs.builder import add_spline_support
+from fgmbs.elements.spline import add_spline_support
 from fgmbs.physics.force_laws import SplineLaw
 
 pytestmark = pytest.mark.validation
