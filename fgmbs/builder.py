@@ -1,5 +1,7 @@
-"""The only code that creates Exudyn items: a `Transmission` becomes an Exudyn
-system of rigid bodies and connectors with compiled (symbolic) force laws.
+"""A `Transmission` becomes an Exudyn system of rigid bodies and connectors
+with compiled (symbolic) force laws: the bodies, loads and sensors are made
+here, each element's items by its kind (`build` in fgmbs.elements), with the
+symbolic helpers below.
 
 Each gear is an Exudyn 2D rigid body whose three coordinates are the gear's
 lateral coordinates (a, b) and its rotation phi (positive in its nominal
@@ -23,17 +25,14 @@ from exudyn.advancedUtilities import ConvertFunctionToSymbolic
 from exudyn.itemInterface import (
     LoadCoordinate,
     MarkerNodeCoordinate,
-    Node1D,
     NodePointGround,
     NodeRigidBody2D,
     ObjectGenericODE2,
-    ObjectMass1D,
     ObjectRigidBody2D,
     SensorNode,
 )
 from exudyn.utilities import CreateSymbolicUserFunction
 
-from fgmbs.physics import force_laws
 from fgmbs.physics.assembly import Assembly
 
 esym = exu.symbolic
@@ -79,29 +78,6 @@ def symbolic_periodic_curve(values: np.ndarray, cycles):
     return segment(0, n)
 
 
-def _mesh_law(asm: Assembly, name: str, q, q_t):
-    """Symbolic force of one mesh on the coordinates (driver a, b, phi, driven
-    a, b, phi); q, q_t are the symbolic coordinate vectors it reads."""
-    mesh, kin = asm.transmission.meshes[name], asm.kin.meshes[name]
-    i, j = asm.start[kin.driver], asm.start[kin.driven]
-    coefficients = [float(c) for c in asm.mesh_matrix[asm.mesh_names.index(name)][[i, i + 1, i + 2, j, j + 1, j + 2]]]
-    err = asm.mesh_error[name]
-    values, frequency, phase = mesh.stiffness.values, kin.mesh_frequency, asm.mesh_phase[name]
-
-    def law(mbs, t, itemNumber, q_unsized, q_t_unsized):
-        # every node of a compiled expression costs at each evaluation: the deflection's linear part is one
-        # dot-product node (Exudyn's Vector * Vector), not a product and a sum per coefficient (58 -> 50 us a step
-        # of the reference machine, the same numbers bitwise: adding the zero terms changes no rounding)
-        along = esym.Vector(coefficients)
-        x = force_laws.terms([q * along] + err.terms(t, SymbolicOps))
-        x_dot = force_laws.terms([q_t * along] + err.rate_terms(t, SymbolicOps))
-        stiffness = symbolic_periodic_curve(values, frequency * t + phase)
-        force = force_laws.mesh_force(x, x_dot, stiffness, mesh.damping, mesh.backlash, SymbolicOps)
-        return force * esym.Vector([-c for c in coefficients])  # generalised force -F dx/dq
-
-    return law
-
-
 @dataclass
 class ExudynModel:
     """An assembled Exudyn system and the handles the solver needs."""
@@ -140,20 +116,13 @@ def build(asm: Assembly, q0: np.ndarray, v0: np.ndarray, slip0: np.ndarray) -> E
         )
         mbs.AddObject(ObjectRigidBody2D(nodeNumber=node[g.name], mass=g.mass, inertia=g.inertia))
     for r in t.rotors.values():
-        i = asm.start[r.name]
-        node[r.name] = mbs.AddNode(
-            Node1D(referenceCoordinates=[0.0], initialCoordinates=[float(q0[i])], initialVelocities=[float(v0[i])])
-        )
-        mbs.AddObject(ObjectMass1D(nodeNumber=node[r.name], mass=r.inertia))
+        node[r.name] = r.build(mbs, float(q0[asm.start[r.name]]), float(v0[asm.start[r.name]]))
 
-    for name, kin in asm.kin.meshes.items():
-        element = mbs.AddObject(
-            ObjectGenericODE2(name=f"mesh {name}", nodeNumbers=[node[kin.driver], node[kin.driven]])
-        )
-        keep.append(sized_force_function(mbs, element, lambda q, q_t, n=name: _mesh_law(asm, n, q, q_t), 6))
+    for mesh in t.meshes.values():  # every element makes its own items (fgmbs.elements)
+        mesh.build(mbs, asm, node, keep)
 
     slip_node = {}  # supported body -> the node that carries its support's first-order state
-    for b in asm.supports:  # every lateral support to ground makes its own items (fgmbs.elements)
+    for b in asm.supports:
         k = asm.state_start.get(b.gear, 0)
         state_node = b.build(mbs, node[b.gear], ground_coordinate, keep, slip0[k : k + b.state_size])
         if b.state_size:

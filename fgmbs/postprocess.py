@@ -42,9 +42,8 @@ def element_series(
     out = {}
     x, _, _ = asm.mesh_states(time, q, v)
     force = asm.mesh_forces(time, q, v)
-    for j, name in enumerate(asm.mesh_names):
-        out[f"mesh_deflection.{name}"] = x[:, j]
-        out[f"mesh_force.{name}"] = force[:, j]
+    for j, name in enumerate(asm.mesh_names):  # every element names its own series (fgmbs.elements)
+        out.update(t.meshes[name].series(x[:, j], force[:, j]))
     axial, thrust = axial_forces(asm, {name: force[:, j] for j, name in enumerate(asm.mesh_names)})
     out.update({f"mesh_axial_force.{name}": f for name, f in axial.items()})
     out.update({f"gear_thrust.{gear}": f for gear, f in thrust.items()})

@@ -12,6 +12,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from fgmbs.elements.bearing import Bearing
+from fgmbs.elements.mesh import Mesh
 from fgmbs.elements.shaft import Shaft
 from fgmbs.elements.spline import Spline
 from fgmbs.model.transmission import GROUND, Transmission
@@ -70,10 +71,11 @@ def simulate_compiled(t: Transmission, duration: float | None = None) -> Results
     rather than integrated wrong."""
     asm = assemble(t)
     plain_shafts = all(isinstance(s, Shaft) and s.b != GROUND and asm.kin.shaft_sense[s.name] > 0 for s in t.shafts)
-    if t.carriers or not plain_shafts or any(not isinstance(b, (Bearing, Spline)) for b in t.supports):
+    restated = all(type(m) is Mesh for m in t.meshes.values()) and all(type(b) in (Bearing, Spline) for b in t.supports)
+    if t.carriers or not plain_shafts or not restated:
         raise ValueError(
-            f"{t.source}: the compiled floor restates clearance bearings and shafts between two bodies turning alike, "
-            "no other support, shafts to ground, planet pins or turning frames; use simulate_reference"
+            f"{t.source}: the compiled floor restates meshes, clearance bearings, splines and shafts between two bodies "
+            "turning alike, no other kind, shafts to ground, planet pins or turning frames; use simulate_reference"
         )
     run = plan(asm, duration)
     rhs, args = _compiled_rhs(asm)
@@ -133,7 +135,7 @@ def _compiled_rhs(asm):
         table,
         np.array([len(c) for c in curves]),
         *asm._mesh_cycle,
-        *asm._mesh_law,
+        *(np.array([getattr(tr.meshes[n], key) for n in asm.mesh_names]) for key in ("damping", "backlash")),
         np.array([asm.start[b.gear] + j for b in bearings for j in range(2)], dtype=np.int64),
         *(np.array([getattr(b, key)[j] for b in bearings for j in range(2)]) for key in ("stiffness", "damping")),
         np.array([b.clearance for b in bearings for _ in range(2)]),

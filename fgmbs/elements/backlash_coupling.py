@@ -11,7 +11,8 @@ import numpy as np
 
 from fgmbs import units
 from fgmbs.elements import shaft
-from fgmbs.elements.coupling import Coupling, CouplingKind
+from fgmbs.elements.coupling import Coupling
+from fgmbs.elements.kind import ElementKind
 from fgmbs.model.schema import NONNEG, Key
 from fgmbs.physics.force_laws import NumpyOps, bearing_force
 
@@ -38,7 +39,7 @@ class BacklashCoupling(Coupling):
         return self.stiffness * self.backlash * float(np.sign(twist))
 
 
-KIND = CouplingKind(
+KIND = ElementKind(
     table="backlash_coupling",
     doc="torsional coupling with circumferential play (a splined or keyed joint): a shaft with a dead zone",
     schema={  # a shaft's keys (its stiffness the engaged one) and the play

@@ -10,9 +10,6 @@ post-processing loop over that list. Series: `shaft_torque.NAME` [N m]."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
-
 from fgmbs.model.schema import Key
 from fgmbs.physics.force_laws import NumpyOps
 
@@ -71,16 +68,6 @@ class Coupling:
             return evaluate
 
         keep.append(sized_force_function(mbs, element, law, sum(width)))
-
-
-@dataclass(frozen=True)
-class CouplingKind:
-    """A kind of coupling as the loader and the key reference see it."""
-
-    table: str
-    doc: str
-    schema: dict[str, Key]  # its keys beyond name, a and b (COMMON_KEYS)
-    make: Callable[[dict], Coupling]  # the element from the table's values in SI
 
 
 COMMON_KEYS = {

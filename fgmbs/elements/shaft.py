@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from fgmbs.elements.coupling import COMMON_KEYS, Coupling, CouplingKind
+from fgmbs.elements.coupling import COMMON_KEYS, Coupling
+from fgmbs.elements.kind import ElementKind
 from fgmbs.model.schema import NONNEG, POSITIVE, Key
 from fgmbs.physics.force_laws import NumpyOps
 
@@ -51,7 +52,7 @@ class Shaft(Coupling):
         )
 
 
-KIND = CouplingKind(
+KIND = ElementKind(
     table="shaft",
     doc="torsional spring-damper between two coaxial bodies, or from a body to the housing",
     schema={

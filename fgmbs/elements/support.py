@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fgmbs.model.schema import Key
+from fgmbs.elements.kind import ElementKind
 from fgmbs.physics.force_laws import NumpyOps
 
 
@@ -103,12 +103,8 @@ class Support:
 
 
 @dataclass(frozen=True)
-class SupportKind:
-    """A kind of support as the loader and the key reference see it."""
+class SupportKind(ElementKind):
+    """A kind of support: its table, keys and element (ElementKind), and what the loader checks of it."""
 
-    table: str  # the model file's [[table]]
-    doc: str  # what the table holds, one line
-    schema: dict[str, Key]  # its keys (the SI names of the keys are the element's fields)
-    make: Callable[[dict], Support]  # the element from the table's values in SI
     check: Callable[[dict], tuple[str, str] | None] = field(default=lambda d: None)  # (key, problem) or None
     carriers: bool = True  # a carrier may have one (else gears only)

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from fgmbs import units
-from fgmbs.elements import COUPLING_KINDS, SUPPORT_KINDS
+from fgmbs.elements import COUPLING_KINDS, MESH_KINDS, ROTOR_KINDS, SUPPORT_KINDS
 from fgmbs.model.schema import NONNEG, OPTIONAL, POSITIVE, AxisPair, Key, OneOf, Range
 from fgmbs.model.transmission import (
     AXES,
@@ -30,12 +30,10 @@ from fgmbs.model.transmission import (
     Carrier,
     Gear,
     LoadSharingGroup,
-    Mesh,
     ModelError,
     ModelWarning,
     Operating,
     Planet,
-    Rotor,
     SolverSettings,
     StiffnessCurve,
     Transmission,
@@ -46,9 +44,11 @@ from fgmbs.physics.stiffness_curve import rectangular_curve
 GEAR_KINDS = ("spur", "helical", "face", "internal")
 STIFFNESS_KINDS = ("ltca", "table", "constant", "rectangular")
 KNOB_MODES = ("set", "scale")
+ROTOR_TABLES = tuple(kind.table for kind in ROTOR_KINDS)  # purely torsional bodies, one table per kind
+MESH_TABLES = tuple(kind.table for kind in MESH_KINDS)  # gear pairs, one table per kind
 SUPPORT_TABLES = tuple(kind.table for kind in SUPPORT_KINDS)  # lateral supports to ground, one table per kind
 COUPLING_TABLES = tuple(kind.table for kind in COUPLING_KINDS)  # torsional couplings, one table per kind
-LIST_TABLES = ("gear", "carrier", "rotor", "mesh", *SUPPORT_TABLES, *COUPLING_TABLES, "load_sharing")
+LIST_TABLES = ("gear", "carrier", *ROTOR_TABLES, *MESH_TABLES, *SUPPORT_TABLES, *COUPLING_TABLES, "load_sharing")
 CENTRE_TOLERANCE = 0.01 * units.MM  # [m] allowed mismatch of a centre distance and the pitch radii
 # plausibility warnings: a value this far from its reference is more likely a slip (a unit, a decimal point) than
 # meant; a unit slip of mass or inertia is a factor of 1000 or more, a real gear body (hub, web, shaft) well inside 10
@@ -275,27 +275,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
             "floats", units.UM, OPTIONAL, doc="position error of each pin, the way the carrier turns; absent: none"
         ),
     },
-    "rotor": {
-        "name": Key("str", doc="body name, unique among gears and rotors"),
-        "inertia_kg_m2": Key(
-            "float", 1.0, check=POSITIVE, expect="a positive moment of inertia", doc="torsional inertia"
-        ),
-    },
-    "mesh": {
-        "name": Key("str", doc="unique mesh name"),
-        "driver": Key("str", doc="gear upstream in the power flow"),
-        "driven": Key("str", doc="the other gear (a mesh joins two different gears)"),
-        "backlash_um": Key(
-            "float", units.UM, check=NONNEG, expect="a half backlash >= 0", doc="half backlash along the tooth normal"
-        ),
-        "damping_N_s_per_m": Key(
-            "float", 1.0, check=NONNEG, expect="a damping >= 0", doc="acts only while the teeth touch"
-        ),
-        "stiffness": Key("table", doc="stiffness over one mesh cycle, the table [mesh.stiffness]"),
-        "stiffness_phase_cycles": Key(
-            "float", 1.0, OPTIONAL, doc="phase of the stiffness curve; absent: from the layout (mesh_phasing)"
-        ),
-    },
+    **{kind.table: kind.schema for kind in ROTOR_KINDS},
+    **{kind.table: kind.schema for kind in MESH_KINDS},  # their keys; the stiffness curve is the next table
     "stiffness": {
         "kind": Key(
             "str",
@@ -363,8 +344,8 @@ TABLE_DOCS = {
     "solver": "time integration; absent keys are chosen from the model",
     "gear": "a gear body with two lateral translations and one rotation",
     "carrier": "a planet carrier: a body that holds planet gears on pins and turns with them",
-    "rotor": "a purely torsional inertia (prime mover, load)",
-    "mesh": "a gear pair; the driver is upstream in the power flow",
+    **{kind.table: kind.doc for kind in ROTOR_KINDS},
+    **{kind.table: kind.doc for kind in MESH_KINDS},
     "stiffness": "mesh stiffness over one mesh cycle, the inline table `stiffness = {...}` of a [[mesh]]",
     "load_sharing": "a group of meshes whose load-sharing coefficients are compared",
     "knobs": "named study knobs, one table [knobs.NAME] each: dotted model keys set (or scaled) together",
@@ -664,11 +645,12 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
             )
     carriers = _carriers(r, items("carrier"), gears, body_names, unique)
     rotors = {}
-    for i, g in enumerate(items("rotor")):
-        where = f"[[rotor]] #{i + 1} '{g.get('name', '?') if isinstance(g, dict) else '?'}'"
-        d = r.table(g, "rotor", where)
-        unique(body_names, d["name"], where, f"[[rotor]] #{i + 1}", "body (gear or rotor)")
-        rotors[d["name"]] = Rotor(d["name"], d["inertia"])
+    for kind in ROTOR_KINDS:
+        for i, g in enumerate(items(kind.table)):
+            where = f"[[{kind.table}]] #{i + 1} '{g.get('name', '?') if isinstance(g, dict) else '?'}'"
+            d = r.table(g, kind.table, where)
+            unique(body_names, d["name"], where, f"[[{kind.table}]] #{i + 1}", "body (gear or rotor)")
+            rotors[d["name"]] = kind.make(d)
     names = list(gears) + list(carriers) + list(rotors)
 
     def body(name, where, allowed=None):
@@ -682,23 +664,18 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
         return name
 
     meshes, mesh_names = {}, {}
-    for i, m in enumerate(items("mesh")):
-        where = f"[[mesh]] '{m.get('name', i + 1) if isinstance(m, dict) else i + 1}'"
-        d = r.table(m, "mesh", where)
-        unique(mesh_names, d["name"], where, f"[[mesh]] #{i + 1}", "mesh")
-        body(d["driver"], f"{where} key 'driver'", list(gears))
-        body(d["driven"], f"{where} key 'driven'", list(gears))
-        if d["driven"] == d["driver"]:
-            r.fail(f"{where} key 'driven'", f"is '{d['driven']}', the driver too; a mesh joins two different gears")
-        meshes[d["name"]] = Mesh(
-            d["name"],
-            d["driver"],
-            d["driven"],
-            d["backlash"],
-            _stiffness(r, d["stiffness"], f"{where} table 'stiffness'"),
-            d["damping"],
-            d["stiffness_phase"],
-        )
+    for kind in MESH_KINDS:
+        for i, m in enumerate(items(kind.table)):
+            where = f"[[{kind.table}]] '{m.get('name', i + 1) if isinstance(m, dict) else i + 1}'"
+            d = r.table(m, kind.table, where)
+            unique(mesh_names, d["name"], where, f"[[{kind.table}]] #{i + 1}", "mesh")
+            body(d["driver"], f"{where} key 'driver'", list(gears))
+            body(d["driven"], f"{where} key 'driven'", list(gears))
+            if d["driven"] == d["driver"]:
+                r.fail(f"{where} key 'driven'", f"is '{d['driven']}', the driver too; a mesh joins two different gears")
+            meshes[d["name"]] = kind.make(
+                {**d, "stiffness": _stiffness(r, d["stiffness"], f"{where} table 'stiffness'")}
+            )
     _place_by_mates(r, gears, mates, meshes)
     supports, supported = [], {}
     for kind in SUPPORT_KINDS:

@@ -12,6 +12,8 @@ import numpy as np
 
 if TYPE_CHECKING:  # the element kinds build on this module
     from fgmbs.elements.coupling import Coupling
+    from fgmbs.elements.mesh import Mesh
+    from fgmbs.elements.rotor import Rotor
     from fgmbs.elements.support import Support
 
 
@@ -130,14 +132,6 @@ class Carrier:
 
 
 @dataclass(frozen=True)
-class Rotor:
-    """A purely torsional inertia (prime mover, load)."""
-
-    name: str
-    inertia: float  # [kg m^2]
-
-
-@dataclass(frozen=True)
 class StiffnessCurve:
     """Mesh stiffness over one mesh cycle, sampled at equally spaced positions
     (the last sample is followed by the first)."""
@@ -150,21 +144,6 @@ class StiffnessCurve:
     def mean(self) -> float:
         """Cycle mean of the piecewise-linear periodic curve [N/m]."""
         return float(np.mean(self.values))
-
-
-@dataclass(frozen=True)
-class Mesh:
-    """A gear pair; the driver is upstream in the power flow."""
-
-    name: str
-    driver: str
-    driven: str
-    backlash: float  # half backlash b along the tooth normal [m]
-    stiffness: StiffnessCurve
-    damping: float  # [N s/m]
-    # phase of the stiffness curve [mesh cycles]: the curve is read at mesh_frequency t + phase; None: derived from
-    # the layout (fgmbs.physics.mesh_phasing, resolved in Assembly.mesh_phase)
-    stiffness_phase: float | None = None
 
 
 @dataclass(frozen=True)
@@ -206,8 +185,8 @@ class Transmission:
     source: str  # file the model was read from
     content_hash: str
     gears: dict[str, Gear]
-    rotors: dict[str, Rotor]
-    meshes: dict[str, Mesh]
+    rotors: dict[str, Rotor]  # purely torsional bodies, of any kind in fgmbs.elements.ROTOR_KINDS
+    meshes: dict[str, Mesh]  # every mesh, of any kind in fgmbs.elements.MESH_KINDS
     supports: tuple[Support, ...]  # every lateral support to ground, of any kind in fgmbs.elements.SUPPORT_KINDS
     shafts: tuple[Coupling, ...]  # every torsional coupling, of any kind in fgmbs.elements.COUPLING_KINDS
     operating: Operating

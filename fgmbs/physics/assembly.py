@@ -30,7 +30,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from fgmbs.model.transmission import GROUND, RunError, Transmission
-from fgmbs.physics import force_laws
 from fgmbs.physics.errors import ErrorExcitation, mesh_error
 from fgmbs.physics.kinematics import Kinematics, kinematics
 from fgmbs.physics.mesh_phasing import mesh_phasing
@@ -80,9 +79,10 @@ class Assembly:
         self._error = tuple(
             np.array([getattr(e, key) for e in errors]) for key in ("constant", "amplitude", "omega", "phase")
         )
-        self._mesh_law = tuple(
-            np.array([getattr(t.meshes[n], key) for n in self.mesh_names]) for key in ("damping", "backlash")
-        )
+        self._mesh_groups = {}  # mesh class -> (its elements, their indices in mesh order)
+        for kind in dict.fromkeys(type(m) for m in t.meshes.values()):
+            indices = [j for j, n in enumerate(self.mesh_names) if type(t.meshes[n]) is kind]
+            self._mesh_groups[kind] = ([t.meshes[self.mesh_names[j]] for j in indices], np.array(indices, dtype=int))
         # the layout's clocking of the gears; a mesh's stiffness_phase from the model file wins over the derived one
         self.phasing = mesh_phasing(t, kin)
         self.mesh_phase = self.phasing.curve_phase  # mesh -> phase of its stiffness curve [cycles]
@@ -150,9 +150,13 @@ class Assembly:
         return x, x_dot, stiffness
 
     def mesh_forces(self, t, q, v):
-        """Normal force of every mesh [N] (last axis, in mesh order)."""
+        """Normal force of every mesh [N] (last axis, in mesh order), each by
+        its kind's law (fgmbs.elements.mesh), a kind's meshes at once."""
         x, x_dot, stiffness = self.mesh_states(t, q, v)
-        return force_laws.mesh_force(x, x_dot, stiffness, *self._mesh_law)
+        force = np.empty_like(x)
+        for kind, (elements, j) in self._mesh_groups.items():
+            force[..., j] = kind.batch_force(elements, x[..., j], x_dot[..., j], stiffness[..., j])
+        return force
 
     def support_forces(self, q, v, slip) -> dict[str, tuple]:
         """Reaction (F_a, F_b) of every lateral support to ground [N] and the
@@ -206,8 +210,8 @@ class Assembly:
         out = []
         for name, vec in self.mesh_vector.items():
             c = vec * self.kin.meshes[name].cos_beta_b
-            mesh = t.meshes[name]
-            out.append(LinearElement("mesh", name, mesh.damping * np.outer(c, c), mesh.stiffness.mean * np.outer(c, c)))
+            k, d = t.meshes[name].tangent()
+            out.append(LinearElement(t.meshes[name].table, name, d * np.outer(c, c), k * np.outer(c, c)))
         if q is None and (self.supports or self._nonlinear_couplings):  # laws with a tangent that may depend on it
             q = self.static_state()
         for b in self.supports:
@@ -280,8 +284,7 @@ class Assembly:
         offset = np.zeros(self.n)
         for name, vec in self.mesh_vector.items():
             c = vec * self.kin.meshes[name].cos_beta_b
-            mesh = t.meshes[name]
-            offset -= mesh.stiffness.mean * (float(self.mesh_error[name].value(0.0)) - mesh.backlash) * c
+            offset -= t.meshes[name].static_force(float(self.mesh_error[name].value(0.0))) * c
         q = np.zeros(self.n)
         _, _, k_mat = self.linear_matrices(q)
         q = np.linalg.lstsq(k_mat, self.load + offset, rcond=None)[0]

@@ -1,13 +1,16 @@
 """What a new kind gets from fgmbs.elements' interfaces when it gives only
-its law: the linearisation a static state and a modal analysis use."""
+its law: the linearisation a static state and a modal analysis use, and for
+a mesh the same law in the numpy and the compiled backend."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 import pytest
 
 from fgmbs.elements.coupling import Coupling
+from fgmbs.elements.mesh import Mesh
 from fgmbs.elements.support import Support
+from fgmbs.physics.assembly import assemble
 from fgmbs.physics.force_laws import NumpyOps
 
 
@@ -45,3 +48,40 @@ def test_a_coupling_with_only_its_law_is_linearised_by_central_differences():
     k, c = Cubic().tangent(0.01)
     assert k == pytest.approx(1e6 + 3e8 * 0.01**2, rel=1e-6) and c == pytest.approx(7.0, rel=1e-6)
     assert k * 0.01 - Cubic().static_offset(0.01) == pytest.approx(Cubic().torque(0.01, 0.0), rel=1e-12)
+
+
+@dataclass(frozen=True)
+class Bonded(Mesh):
+    """Teeth that hold on both flanks, without backlash: F = k x + c x', a law that pulls."""
+
+    def force(self, x, x_dot, k, ops=NumpyOps):
+        return k * x + self.damping * x_dot
+
+    @classmethod
+    def batch_force(cls, elements, x, x_dot, k):
+        return k * x + np.array([m.damping for m in elements]) * x_dot
+
+    def static_force(self, error):
+        return self.stiffness.mean * error
+
+
+def test_a_mesh_kind_is_its_law_in_numpy_and_in_exudyn(spur_pair_path):
+    # a mesh kind that only restates the law: the assembly (numpy, integrated by scipy) and the Exudyn element
+    # (compiled from the same `force`) give the same motion, to the integrators' tolerance (1e-4 of the orbit)
+    from fgmbs.model import load_model
+    from fgmbs.reference_ode import simulate_reference
+    from fgmbs.solve import simulate
+
+    t = load_model(spur_pair_path, {"gear.gear.eccentricity_um": 60.0, "solver.transient_s": 0.0})
+    bonded = replace(
+        t, meshes={n: Bonded(**{f.name: getattr(m, f.name) for f in fields(m)}) for n, m in t.meshes.items()}
+    )
+    exudyn = simulate(bonded, duration=0.003, progress=False)
+    scipy = simulate_reference(bonded, duration=0.003, rtol=1e-9, atol=1e-14)
+    a, b = exudyn.coordinate("gear.x"), scipy.coordinate("gear.x")
+    assert np.ptp(a) > 1e-7  # the eccentricity moves it
+    assert np.abs(a - b).max() < 1e-4 * np.ptp(a)
+    force = exudyn["mesh_force.12"]
+    assert force.min() < -0.1 * force.max()  # the teeth pull: Bonded's law, never the contact law's
+    # its own static state: k x = the nominal force at the start, with the eccentricity's error at t = 0
+    assert force[0] == pytest.approx(assemble(bonded).kin.nominal_force["12"], rel=1e-6)
