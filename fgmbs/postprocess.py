@@ -36,8 +36,9 @@ def element_series(
     asm: Assembly, time: np.ndarray, q: np.ndarray, v: np.ndarray, slip: np.ndarray
 ) -> dict[str, np.ndarray]:
     """Mesh forces and deflections, axial forces of the helical meshes and
-    thrusts of the helical gears, bearing and spline forces, spline radial
-    displacements and slips, and shaft torques over time."""
+    thrusts of the helical gears, every support's series (bearing and
+    spline forces, spline radial displacements and slips), the planet
+    bearings' loads and shaft torques over time."""
     t = asm.transmission
     out = {}
     x, _, _ = asm.mesh_states(time, q, v)
@@ -51,6 +52,8 @@ def element_series(
     for b in asm.supports:
         i, k = asm.start[b.gear], asm.state_start.get(b.gear, 0)
         out.update(b.series(q[:, i : i + 2], supports[b.gear][:2], slip[:, k : k + b.state_size]))
+    for pin in t.pins:
+        out.update(pin.series(asm.pin_vectors[pin.carrier.name, pin.name], q, v))
     for i, s in enumerate(t.shafts):
         out[f"shaft_torque.{s.name}"] = asm.shaft_torque(i, q, v)
     return out

@@ -23,7 +23,8 @@ class Results:
     `bearing_force.GEAR` (samples x 2) [N], `spline_force.GEAR` (samples x 2)
     [N], `spline_radius.GEAR` [m], `spline_slip.GEAR` (samples x 2, the point
     the spline shaft bends about) [m], `slip` (all of them, the first-order
-    state), `shaft_torque.NAME` [N m], `dlsc.NAME` [-]."""
+    state), `pin_force.PLANET` (samples x 2: radial, tangential; a planet
+    bearing's load) [N], `shaft_torque.NAME` [N m], `dlsc.NAME` [-]."""
 
     time: np.ndarray
     series: dict[str, np.ndarray]

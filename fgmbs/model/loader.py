@@ -22,6 +22,7 @@ import numpy as np
 
 from fgmbs import units
 from fgmbs.elements import COUPLING_KINDS, MESH_KINDS, ROTOR_KINDS, SUPPORT_KINDS
+from fgmbs.elements.pin import Pin
 from fgmbs.model.schema import NONNEG, OPTIONAL, POSITIVE, AxisPair, Key, OneOf, Range
 from fgmbs.model.transmission import (
     AXES,
@@ -750,6 +751,7 @@ def _build(raw: dict, path: Path, content_hash: str) -> Transmission:
         meta=meta,
         paper_reference=raw.get("paper", {}),
         carriers=carriers,
+        pins=tuple(Pin(c, p) for c in carriers.values() for p in c.planets),
     )
     _check_topology(r, t)
     _check_stages(r, t)

@@ -13,6 +13,7 @@ import numpy as np
 if TYPE_CHECKING:  # the element kinds build on this module
     from fgmbs.elements.coupling import Coupling
     from fgmbs.elements.mesh import Mesh
+    from fgmbs.elements.pin import Pin
     from fgmbs.elements.rotor import Rotor
     from fgmbs.elements.support import Support
 
@@ -195,6 +196,7 @@ class Transmission:
     meta: dict = field(default_factory=dict)
     paper_reference: dict = field(default_factory=dict)
     carriers: dict[str, Carrier] = field(default_factory=dict)
+    pins: tuple[Pin, ...] = ()  # every carrier's planet bearings, carrier by carrier, planet by planet
 
     @property
     def bodies(self) -> list[str]:

@@ -232,11 +232,8 @@ class Assembly:
         for s in t.shafts:
             if s.linear_law:
                 out.append(self.coupling_element(s, 0.0))
-        for (carrier, planet), rows in self.pin_vectors.items():
-            c = t.carriers[carrier]
-            k_mat = sum(k * np.outer(v, v) for k, v in zip(c.pin_stiffness, rows))
-            c_mat = sum(d * np.outer(v, v) for d, v in zip(c.pin_damping, rows))
-            out.append(LinearElement("pin", planet, c_mat, k_mat))
+        for pin in t.pins:
+            out.append(LinearElement(pin.table, pin.name, *pin.matrices(self.pin_vectors[pin.carrier.name, pin.name])))
         for body, (gyroscopic, centripetal, _) in self.frame_terms.items():
             out.append(LinearElement("frame", body, gyroscopic, centripetal))
         return out
@@ -340,17 +337,10 @@ def assemble(t: Transmission, kin: Kinematics | None = None) -> Assembly:
         vectors[name] = vec
     load = np.zeros(n)
     pins = {}
-    for c in t.carriers.values():
-        for planet in c.planets:
-            radial, tangential = _pin_directions(c, planet, kin)
-            rows = np.zeros((2, n))
-            for row, direction in zip(rows, (radial, tangential)):
-                row[start[planet.gear] : start[planet.gear] + 2] = direction
-                row[start[c.name] : start[c.name] + 2] = -direction
-            rows[1, start[c.name] + 2] = -c.radius  # the carrier's turn moves the pin along its path
-            pins[c.name, planet.gear] = rows
-            for k, row, error in zip(c.pin_stiffness, rows, (planet.radial_error, planet.tangential_error)):
-                load += k * error * row  # the pin sits `error` off: the planet is pulled after it
+    for pin in t.pins:
+        pins[pin.carrier.name, pin.name] = rows = pin.rows(start, n, kin)
+        for term in pin.load_terms(rows):
+            load += term
     frame_terms = {}
     for body, carrier in kin.frame.items():
         c, g = t.carriers[carrier], t.lateral_bodies[body]
@@ -387,12 +377,3 @@ def assemble(t: Transmission, kin: Kinematics | None = None) -> Assembly:
     asm.load[asm.rotation(t.operating.input_body)] += t.operating.input_torque
     asm.load[asm.rotation(t.operating.output_body)] -= kin.output_torque
     return asm
-
-
-def _pin_directions(c, planet, kin: Kinematics) -> tuple[np.ndarray, np.ndarray]:
-    """Radial (outward) and tangential (the way the carrier turns) unit vectors
-    of a pin in the carrier's lateral coordinates."""
-    radial = np.array([np.cos(planet.angle), np.sin(planet.angle)])
-    l1, l2 = c.lateral_axes
-    ahead = np.cross(kin.spin[c.name], c.pin_direction(planet))
-    return radial, np.array([ahead @ l1, ahead @ l2])

@@ -12,7 +12,7 @@ Entity paths:
 - `world/shafts/NAME` the torsional shafts (static)
 - `world/mesh_forces/MESH` arrow of a mesh force at its pitch point
 - `plots/dlsc/MESH`, `plots/mesh_force/MESH` [N], `plots/bearing_force/GEAR/A` [N],
-  `plots/spline_radius/GEAR` [µm]
+  `plots/spline_radius/GEAR` [µm], `plots/pin_force/PLANET/radial|tangential` [N]
 - `plots/sensors/NAME` (a column index below it where the sensor has several) every sensor a
   `customize` function added (fgmbs.solve.Simulation), in its own units
 - `info` the model, its parameters and the amplification (static)"""
@@ -366,9 +366,10 @@ def record(
                 indexes=index,
                 columns=rr.Scalars.columns(scalars=results[f"dlsc.{name}"][::stride]),
             )
-    for b in t.supports:  # each kind names its own plots
-        for entity, values in b.plots(results, t.lateral_bodies[b.gear].lateral_dofs).items():
-            rec.send_columns(entity, indexes=index, columns=rr.Scalars.columns(scalars=values[::stride]))
+    plots = [b.plots(results, t.lateral_bodies[b.gear].lateral_dofs) for b in t.supports]
+    plots += [pin.plots(results) for pin in t.pins]  # each kind names its own plots
+    for entity, values in (item for element in plots for item in element.items()):
+        rec.send_columns(entity, indexes=index, columns=rr.Scalars.columns(scalars=values[::stride]))
     for name in (k.removeprefix("sensor.") for k in results.series if k.startswith("sensor.")):
         values = results[f"sensor.{name}"][::stride]
         columns = {"": values} if values.ndim == 1 else {f"/{j}": values[:, j] for j in range(values.shape[1])}

@@ -102,6 +102,14 @@ def test_the_stage_runs_in_exudyn_with_the_torques_willis_gives(tmp_path):
     # 0.75: z_s / 4 = 10.5): split by stiffness alone, 6/5 = 1.2 of the mean on the stiffer pair; measured 1.11
     assert 1.05 < ls.planet_factor["sun"].peak < 1.25
     assert asm.phasing.curve_phase["SP1"] == asm.phasing.curve_phase["SP3"] != asm.phasing.curve_phase["SP2"]
+    # each planet bearing carries its share of the carrier's torque along the pin circle, T_c / (N r_c), and the
+    # planet's centrifugal load m Omega^2 r_c outward: a planet balances its sun and ring mesh forces, equal, and
+    # their radial parts (one pressure angle) cancel (measured 3e-6 and 1.3e-4)
+    c, omega = t.carriers["C"], asm.kin.absolute_speed["C"]
+    for p in c.planets:
+        radial, tangential = results[f"pin_force.{p.gear}"][window].mean(axis=0)
+        assert tangential == pytest.approx(asm.kin.output_torque / (len(c.planets) * c.radius), rel=1e-4)
+        assert radial == pytest.approx(t.gears[p.gear].mass * omega**2 * c.radius, rel=1e-3)
     # the table and summary.json carry it (ISO 6336-1's K_gamma, mean and peak)
     from fgmbs.report import summary, table
 
