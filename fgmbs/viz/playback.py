@@ -32,7 +32,9 @@ from fgmbs.model.transmission import GROUND
 from fgmbs.physics.kinematics import nearest_lateral_body
 
 TIMELINE = "sim_time"
-ARROW_LENGTH = 0.15  # [m] drawn length of a nominal mesh force
+# drawn length of a nominal mesh force, over the median pitch radius of the model's gears: one scale for every
+# mesh of a model, readable for a small stage as for a large one (0.15 m on the reference machine)
+ARROW_LENGTH = 1.4
 ROTOR_OFFSET = 0.25  # [m] distance of a rotor from the gear it drives or is driven by, along the axis
 CARRIER_PLATE = 0.3  # thickness of a carrier's drawn plate, x its planets' face width
 
@@ -347,9 +349,10 @@ def record(
             columns=rr.Transform3D.columns(translation=translation, quaternion=quaternion),
         )
     turns = layout.frame_turns(time_s)
+    arrow = ARROW_LENGTH * float(np.median([g.pitch_radius for g in t.gears.values()]))  # [m] per nominal force
     for name, k in asm.kin.meshes.items():
         force = results[f"mesh_force.{name}"][::stride]
-        vectors = np.outer(force / asm.kin.nominal_force[name] * ARROW_LENGTH, k.normal)
+        vectors = np.outer(force / asm.kin.nominal_force[name] * arrow, k.normal)
         origins = np.tile(k.contact_point, (len(time_s), 1))
         carrier = asm.kin.frame.get(k.driver)
         if carrier is not None:  # a planet's pitch point orbits with its carrier
