@@ -22,12 +22,13 @@ def spur_gears(spur_pair_path, z1=20, z2=40):
 def iso_single_pair_stiffness(z1, z2, beta=0.0):
     """ISO 6336-1:2019 method B, c' = c'_th C_M C_R C_B cos(beta) [N/(mm um)] for a
     pair without profile shift: q' from the standard's coefficient set
-    (C1 ... C9, x = 0) at the virtual tooth numbers z / cos^3(beta), C_M = 0.8
+    (C1 ... C9; with x = 0 only C1 + C2/z_n1 + C3/z_n2 remain, the others multiply
+    x or x^2) at the virtual tooth numbers z / cos^3(beta), C_M = 0.8
     (measured against theoretical solid discs), C_R = 1 (solid gear body),
     C_B = 1 + 0.5 (1.2 - h_fP/m) = 0.975 for the ISO 53 profile A rack
     (h_fP = 1.25 m, alpha = 20 deg)."""
     zn1, zn2 = z1 / np.cos(beta) ** 3, z2 / np.cos(beta) ** 3
-    q = 0.04723 + 0.15551 / zn1 + 0.25791 / zn2 + 0.00529 / zn1**2 + 0.00182 / zn2**2
+    q = 0.04723 + 0.15551 / zn1 + 0.25791 / zn2
     return 1.0 / q * 0.8 * 1.0 * 0.975 * np.cos(beta)
 
 
