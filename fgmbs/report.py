@@ -39,6 +39,7 @@ def summary(results: Results, ls: LoadSharing, asm: Assembly) -> dict:
         "min_force_ratio": mins,
         "nominal_force_N": asm.kin.nominal_force,
         **_axial_summary(ls, asm),
+        **_pin_summary(results, ls, asm),
         "mesh_stiffness": {
             n: {"source": m.stiffness.source, "mean_N_per_mm": m.stiffness.mean / 1e3}
             for n, m in asm.transmission.meshes.items()
@@ -61,6 +62,20 @@ def _axial_summary(ls: LoadSharing, asm: Assembly) -> dict:
         key: {name: {"mean": float(m[name]), "nominal": float(n[name])} for name in m}
         for key, m, n in zip(("mesh_axial_force_N", "gear_thrust_N"), mean, nominal)
     }
+
+
+def _pin_summary(results: Results, ls: LoadSharing, asm: Assembly) -> dict:
+    """Load of every planet bearing [N] (fgmbs.elements.pin): the magnitude of
+    its radial and tangential force, mean and peak over the averaging window,
+    beside its nominal share of the carrier torque, T_c / (N r_c)."""
+    window = (results.time >= ls.window.start) & (results.time <= ls.window.end)
+    out = {}
+    for pin in asm.transmission.pins:
+        load = np.hypot(*results[f"pin_force.{pin.name}"][window].T)
+        c = pin.carrier
+        nominal = abs(asm.kin.nominal_torque[c.name]) / (len(c.planets) * c.radius)
+        out[pin.name] = {"mean": float(load.mean()), "peak": float(load.max()), "nominal": float(nominal)}
+    return {"pin_force_N": out} if out else {}
 
 
 def _fmt(x: float, digits: int = 4, no_error: str = "—") -> str:
@@ -123,6 +138,12 @@ def table(data: dict, paper: dict) -> str:
         rows.append(("thrust along axis [N]", "fgmbs", "", "nominal", "difference", ""))
         for gear, f in data["gear_thrust_N"].items():
             rows.append((gear, f"{f['mean']:+.0f}", "", f"{f['nominal']:+.0f}", f"{f['mean'] - f['nominal']:+.0f}", ""))
+    if data.get("pin_force_N"):  # planet bearings; summaries written before this have none
+        rows.append(("", "", "", "", "", ""))
+        rows.append(("planet bearing load [N]", "mean", "peak", "nominal", "peak / nominal", ""))
+        for name, f in data["pin_force_N"].items():
+            ratio = f"{f['peak'] / f['nominal']:.3f}"
+            rows.append((name, f"{f['mean']:.0f}", f"{f['peak']:.0f}", f"{f['nominal']:.0f}", ratio, ""))
     widths = [max(len(str(row[i])) for row in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip() for row in rows]
     w = data["dlsc"]["window_s"]

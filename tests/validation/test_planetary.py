@@ -116,6 +116,15 @@ def test_the_stage_runs_in_exudyn_with_the_torques_willis_gives(tmp_path):
     data = summary(results, ls, asm)
     assert data["dlsc"]["K_gamma"]["sun"]["peak"] == ls.planet_factor["sun"].peak
     assert "K_γ sun" in table(data, {}) and "K_γ ring" in table(data, {})
+    # the planet bearings' load in the summary: the magnitude of the two parts above, beside T_c / (N r_c)
+    nominal = asm.kin.output_torque / (len(c.planets) * c.radius)
+    for p in c.planets:
+        load = data["pin_force_N"][p.gear]
+        assert load["nominal"] == pytest.approx(nominal, rel=1e-12)
+        centrifugal = t.gears[p.gear].mass * omega**2 * c.radius
+        assert load["mean"] == pytest.approx(np.hypot(nominal, centrifugal), rel=1e-4)
+        assert load["peak"] >= load["mean"]
+    assert "planet bearing load" in table(data, {})
 
 
 @pytest.mark.parametrize("planets", [3, 4])
