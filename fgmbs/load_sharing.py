@@ -25,6 +25,10 @@ class Window:
     label: str  # which excitation sets the period
     periods: int
 
+    def holds(self, time: np.ndarray) -> np.ndarray:
+        """Which of the sample times lie in the window (both ends included)."""
+        return (time >= self.start) & (time <= self.end)
+
 
 @dataclass(frozen=True)
 class PairCoefficient:

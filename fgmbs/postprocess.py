@@ -53,7 +53,7 @@ def element_series(
         i, k = asm.start[b.gear], asm.state_start.get(b.gear, 0)
         out.update(b.series(q[:, i : i + 2], supports[b.gear][:2], slip[:, k : k + b.state_size]))
     for pin in t.pins:
-        out.update(pin.series(asm.pin_vectors[pin.carrier.name, pin.name], q, v))
+        out.update(pin.series(asm.pin_vectors[pin.name], q, v))
     for i, s in enumerate(t.shafts):
         out[f"shaft_torque.{s.name}"] = asm.shaft_torque(i, q, v)
     return out

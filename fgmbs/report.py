@@ -68,7 +68,7 @@ def _pin_summary(results: Results, ls: LoadSharing, asm: Assembly) -> dict:
     """Load of every planet bearing [N] (fgmbs.elements.pin): the magnitude of
     its radial and tangential force, mean and peak over the averaging window,
     beside its nominal share of the carrier torque, T_c / (N r_c)."""
-    window = (results.time >= ls.window.start) & (results.time <= ls.window.end)
+    window = ls.window.holds(results.time)
     out = {}
     for pin in asm.transmission.pins:
         load = np.hypot(*results[f"pin_force.{pin.name}"][window].T)

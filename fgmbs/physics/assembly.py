@@ -61,8 +61,8 @@ class Assembly:
     # every lateral support with what its law takes from the kinematics (Support.bound), in model order; the
     # first-order state `slip` is theirs in this order (a spline's slip)
     supports: tuple
-    # (carrier, planet) -> radial and tangential pin deflection = row . q - pin error [m]
-    pin_vectors: dict[tuple[str, str], np.ndarray]
+    # planet -> radial and tangential deflection on its pin = rows . q - pin error [m] (fgmbs.elements.pin)
+    pin_vectors: dict[str, np.ndarray]
     # body in a turning frame -> its gyroscopic matrix G, centripetal stiffness and centrifugal load (n, n), (n, n), (n,)
     frame_terms: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]
     # constant generalised load [N, N m]: input and balancing output torque, the pins' position errors acting
@@ -79,10 +79,11 @@ class Assembly:
         self._error = tuple(
             np.array([getattr(e, key) for e in errors]) for key in ("constant", "amplitude", "omega", "phase")
         )
-        self._mesh_groups = {}  # mesh class -> (its elements, their indices in mesh order)
-        for kind in dict.fromkeys(type(m) for m in t.meshes.values()):
-            indices = [j for j, n in enumerate(self.mesh_names) if type(t.meshes[n]) is kind]
-            self._mesh_groups[kind] = ([t.meshes[self.mesh_names[j]] for j in indices], np.array(indices, dtype=int))
+        # mesh class -> (its meshes, their indices in mesh order)
+        self._mesh_groups = {
+            kind: (elements, np.array([self.mesh_names.index(m.name) for m in elements], dtype=int))
+            for kind, elements in _by_kind(t.meshes.values()).items()
+        }
         # the layout's clocking of the gears; a mesh's stiffness_phase from the model file wins over the derived one
         self.phasing = mesh_phasing(t, kin)
         self.mesh_phase = self.phasing.curve_phase  # mesh -> phase of its stiffness curve [cycles]
@@ -91,10 +92,11 @@ class Assembly:
             np.array([self.mesh_phase[n] for n in self.mesh_names]),
         )
         self._static = None  # the loaded static state, once computed (static_state)
-        self._support_groups = {}  # support class -> (its elements, index of their first lateral coordinate)
-        for kind in dict.fromkeys(type(b) for b in self.supports):
-            elements = [b for b in self.supports if type(b) is kind]
-            self._support_groups[kind] = (elements, np.array([self.start[b.gear] for b in elements], dtype=int))
+        # support class -> (its elements, index of their first lateral coordinate)
+        self._support_groups = {
+            kind: (elements, np.array([self.start[b.gear] for b in elements], dtype=int))
+            for kind, elements in _by_kind(self.supports).items()
+        }
         self.state_start, size = {}, 0  # supported body -> index of its support's first-order state in `slip`
         for b in self.supports:
             if b.state_size:
@@ -223,7 +225,7 @@ class Assembly:
         out += self.linear_law_elements()
         for s in t.shafts:
             if not s.linear_law:  # a nonlinear coupling at its tangent about the state's twist
-                out.append(self.coupling_element(s, float(q @ self.shaft_vector(s)) if q is not None else 0.0))
+                out.append(self.coupling_element(s, float(q @ self.shaft_vector(s))))
         return out
 
     def linear_law_elements(self) -> list[LinearElement]:
@@ -233,7 +235,7 @@ class Assembly:
             if s.linear_law:
                 out.append(self.coupling_element(s, 0.0))
         for pin in t.pins:
-            out.append(LinearElement(pin.table, pin.name, *pin.matrices(self.pin_vectors[pin.carrier.name, pin.name])))
+            out.append(LinearElement(pin.table, pin.name, *pin.matrices(self.pin_vectors[pin.name])))
         for body, (gyroscopic, centripetal, _) in self.frame_terms.items():
             out.append(LinearElement("frame", body, gyroscopic, centripetal))
         return out
@@ -286,7 +288,7 @@ class Assembly:
         _, _, k_mat = self.linear_matrices(q)
         q = np.linalg.lstsq(k_mat, self.load + offset, rcond=None)[0]
         linear = all(b.linear_law for b in (*self.supports, *t.shafts))
-        for step in range(3 if linear else STATIC_ITERATIONS):
+        for _ in range(3 if linear else STATIC_ITERATIONS):
             shift = offset.copy()
             for b in self.supports:
                 i = self.start[b.gear]
@@ -307,6 +309,14 @@ class Assembly:
                 )
         self._static = q
         return q.copy()
+
+
+def _by_kind(elements) -> dict[type, list]:
+    """Elements grouped by their class, each kind's in their order: what one kind's batch law evaluates at once."""
+    groups: dict[type, list] = {}
+    for e in elements:
+        groups.setdefault(type(e), []).append(e)
+    return groups
 
 
 STATIC_ITERATIONS = 100  # Newton steps on nonlinear support laws
@@ -338,7 +348,7 @@ def assemble(t: Transmission, kin: Kinematics | None = None) -> Assembly:
     load = np.zeros(n)
     pins = {}
     for pin in t.pins:
-        pins[pin.carrier.name, pin.name] = rows = pin.rows(start, n, kin)
+        pins[pin.name] = rows = pin.rows(start, n, kin)
         for term in pin.load_terms(rows):
             load += term
     frame_terms = {}

@@ -101,7 +101,7 @@ def evaluate(case: Case) -> dict:
     if case.histories:
         results.save(Path(case.histories) / f"{case.key}.npz")
     dlsc = ls.as_dict()
-    inside = (results.time >= ls.window.start) & (results.time <= ls.window.end)
+    inside = ls.window.holds(results.time)
     radial = {
         g: {
             "mean_um": float(results[f"spline_radius.{g}"][inside].mean() * 1e6),

@@ -92,7 +92,7 @@ def test_the_stage_runs_in_exudyn_with_the_torques_willis_gives(tmp_path):
     asm = assemble(t)
     results = simulate(t, progress=False)
     ls = load_sharing(results, asm)
-    window = (results.time >= ls.window.start) & (results.time <= ls.window.end)
+    window = ls.window.holds(results.time)
     ring_torque = np.mean(results["shaft_torque.ring_support"][window])
     assert abs(ring_torque) == pytest.approx(t.operating.input_torque * Z_R / Z_S, rel=2e-3)
     means = [ls.pairs[p].mean for p in ("SP1", "SP2", "SP3", "SP4")]
