@@ -369,9 +369,12 @@ def record(
                 indexes=index,
                 columns=rr.Scalars.columns(scalars=results[f"dlsc.{name}"][::stride]),
             )
-    plots = [b.plots(results, t.lateral_bodies[b.gear].lateral_dofs) for b in t.supports]
-    plots += [pin.plots(results) for pin in t.pins]  # each kind names its own plots
-    for entity, values in (item for element in plots for item in element.items()):
+    plots = {}  # entity path -> samples: each element kind names its own plots
+    for b in t.supports:
+        plots.update(b.plots(results, t.lateral_bodies[b.gear].lateral_dofs))
+    for pin in t.pins:
+        plots.update(pin.plots(results))
+    for entity, values in plots.items():
         rec.send_columns(entity, indexes=index, columns=rr.Scalars.columns(scalars=values[::stride]))
     for name in (k.removeprefix("sensor.") for k in results.series if k.startswith("sensor.")):
         values = results[f"sensor.{name}"][::stride]
