@@ -55,6 +55,10 @@ class SymbolicOps:
     def const(x):
         return x if isinstance(x, esym.Real) else esym.Real(float(x))
 
+    @staticmethod
+    def vector(*entries):
+        return symbolic_vector(list(entries))
+
 
 def symbolic_periodic_curve(values: np.ndarray, cycles):
     """Piecewise-linear periodic lookup of equally spaced samples at mesh

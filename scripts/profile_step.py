@@ -11,24 +11,34 @@ each and what the part costs:
   the fixed price of calling a symbolic user function of that element;
 - the floor of this design: every law trivial, every element kept; and
   Exudyn's own step: every user function removed (the meshes and splines left
-  as inert elements, the bearings built-in linear connectors).
+  as inert elements, the bearings built-in linear connectors);
+- what twice the speed of the reference step would need, against three floors
+  that keep only what no law of a gear mesh can do without: every connector
+  Exudyn's built-in linear one (the meshes at their mean stiffness, the
+  splines sticking); and the meshes' compiled laws with every other connector
+  built-in linear, with and without the meshes' contact test (a law without
+  it has no backlash: the smallest mesh law that still reads its error lines
+  and its stiffness curve).
 The variants are not physical models: they show cost, not motion."""
 
 from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import exudyn as exu
 import numpy as np
 
 from fgmbs.builder import build, sized_force_function
+from fgmbs.elements.mesh import Mesh
 from fgmbs.model import load_model
 from fgmbs.physics.assembly import assemble
 from fgmbs.solve import plan
 
 MODEL = Path(__file__).resolve().parents[1] / "models" / "fgdpsts.toml"
+REFERENCE_STEP = 1 / 13_500  # [s] wall per RK44 step of the baseline before the speed work
 esym = exu.symbolic
 
 
@@ -63,6 +73,62 @@ def one_term(size: int):
         return lambda mbs, t, item, q_unsized, q_t_unsized: esym.Vector([-1e6 * q[0]] + [esym.Real(0.0)] * (size - 1))
 
     return make
+
+
+@dataclass(frozen=True)
+class UntestedMesh(Mesh):
+    """The mesh law without its contact test, k (x - b) + c x': the same compiled deflection, error lines and
+    stiffness curve, no branch (it pulls across the backlash: not our physics, a floor of cost)."""
+
+    def force(self, x, x_dot, k, ops=None):
+        return k * (x - self.backlash) + self.damping * x_dot
+
+
+def linear_supports(model, keep: list) -> None:
+    """Splines and bearings as Exudyn's built-in linear elements: a spline sticking (-k_w (u - p) - c_w u', p' = 0,
+    constant matrices on the pinion and its slip node, whose velocity is p), a bearing without clearance."""
+    mbs = model.mbs
+    found = elements(mbs)
+    splines = [s for s in model.assembly.supports if s.table == "spline"]  # built in this order (fgmbs.builder)
+    assert len(splines) == len(found["spline"])
+    for i, spline in zip(found["spline"], splines):
+        k, c = spline.tangent(None)
+        stiffness, damping = np.zeros((5, 5)), np.zeros((5, 5))
+        stiffness[:2, :2], damping[:2, :2], damping[:2, 3:] = k, c, -k
+        mbs.SetObjectParameter(i, "forceUserFunction", 0)
+        mbs.SetObjectParameter(i, "stiffnessMatrix", stiffness)
+        mbs.SetObjectParameter(i, "dampingMatrix", damping)
+    for i in found["bearing"]:
+        mbs.SetObjectParameter(i, "springForceUserFunction", 0)
+
+
+def linear_meshes(model, keep: list) -> None:
+    """Meshes as constant-matrix elements at their tangent (mean stiffness k_m, damping c): K = k_m a a^T on the
+    mesh's coefficient vector a."""
+    mbs, asm = model.mbs, model.assembly
+    for i in elements(mbs)["mesh"]:
+        mesh = mesh_of(mbs, asm, i)
+        a = mesh.coefficients(asm)
+        k, c = mesh.tangent()
+        mbs.SetObjectParameter(i, "forceUserFunction", 0)
+        mbs.SetObjectParameter(i, "stiffnessMatrix", k * np.outer(a, a))
+        mbs.SetObjectParameter(i, "dampingMatrix", c * np.outer(a, a))
+
+
+def untested_meshes(model, keep: list) -> None:
+    """The meshes' compiled law without its contact test (UntestedMesh)."""
+    mbs, asm = model.mbs, model.assembly
+    for i in elements(mbs)["mesh"]:
+        mesh = mesh_of(mbs, asm, i)
+        plain = UntestedMesh(**{f: getattr(mesh, f) for f in mesh.__dataclass_fields__})
+        keep.append(
+            sized_force_function(mbs, exu.ObjectIndex(i), lambda q, q_t, m=plain: m._symbolic_law(asm, q, q_t), 6)
+        )
+
+
+def mesh_of(mbs, asm, item: int) -> Mesh:
+    """The mesh an element models (its name is "mesh NAME", fgmbs.elements.mesh)."""
+    return asm.transmission.meshes[mbs.GetObject(item)["name"].removeprefix("mesh ")]
 
 
 def removed(model, kinds, keep: list) -> None:
@@ -124,6 +190,9 @@ def main() -> None:
         rows.append((label, full - run(variant=lambda m, k, kind=kind: trivial(m, [kind], k))))
     floor = run(variant=lambda m, k: trivial(m, ["mesh", "spline", "bearing"], k), monitor=False)
     bare = run(variant=lambda m, k: removed(m, ["mesh", "spline", "bearing"], k), monitor=False)
+    linear = run(variant=lambda m, k: (linear_meshes(m, k), linear_supports(m, k)))
+    meshes = run(variant=linear_supports)
+    untested = run(variant=lambda m, k: (untested_meshes(m, k), linear_supports(m, k)))
     counts = {kind: len(items) for kind, items in elements(build_once(t).mbs).items()}
     print(f"model {t.name}: {counts} user-function elements; {args.duration} s per variant, best of {args.repeat}")
     print(f"{'full model':<52} {full * 1e6:7.1f} us/step  {1 / full:8,.0f} steps/s")
@@ -134,6 +203,16 @@ def main() -> None:
     )
     print(f"{'every user function removed (Exudyn alone)':<52} {bare * 1e6:7.1f} us/step  {1 / bare:8,.0f} steps/s")
     print(f"fraction of the design floor reached: {floor / full:.0%}")
+    target = REFERENCE_STEP / 2
+    print(f"twice the reference speed (13 500 steps/s) needs {target * 1e6:.1f} us/step; with the monitor and sensors:")
+    for label, cost in (
+        ("every connector built-in linear (Exudyn's floor)", linear),
+        ("the mesh laws, all else built-in linear", meshes),
+        ("the mesh laws without contact test, all else linear", untested),
+    ):
+        print(
+            f"  {label:<50} {cost * 1e6:7.1f} us/step  {1 / cost:8,.0f} steps/s  {'within' if cost <= target else 'beyond'}"
+        )
 
 
 def build_once(t):

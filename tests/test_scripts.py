@@ -50,7 +50,16 @@ def test_bench_prints_its_figures():
 
 def test_step_profile_prints_where_a_step_goes():
     out = script("profile_step.py", "--duration", "0.002", "--repeat", "1")
-    for figure in ("mesh laws", "spline laws", "design floor", "Exudyn alone", "fraction of the design floor"):
+    for figure in (
+        "mesh laws",
+        "spline laws",
+        "design floor",
+        "Exudyn alone",
+        "fraction of the design floor",
+        "twice the reference speed",
+        "every connector built-in linear",
+        "the mesh laws, all else built-in linear",
+    ):
         assert figure in out
 
 

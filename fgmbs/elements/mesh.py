@@ -79,6 +79,12 @@ class Mesh:
         )
         keep.append(sized_force_function(mbs, element, lambda q, q_t: self._symbolic_law(asm, q, q_t), 6))
 
+    def coefficients(self, asm) -> np.ndarray:
+        """Its normal deflection's coefficients on its element's coordinates (driver a, b, phi, driven a, b, phi)."""
+        kin = asm.kin.meshes[self.name]
+        i, j = asm.start[kin.driver], asm.start[kin.driven]
+        return asm.mesh_matrix[asm.mesh_names.index(self.name)][[i, i + 1, i + 2, j, j + 1, j + 2]]
+
     def _symbolic_law(self, asm, q, q_t):
         """The compiled force on the coordinates (driver a, b, phi, driven a, b, phi); q, q_t are the symbolic
         coordinate vectors it reads."""
@@ -88,9 +94,7 @@ class Mesh:
 
         esym = exu.symbolic
         kin = asm.kin.meshes[self.name]
-        i, j = asm.start[kin.driver], asm.start[kin.driven]
-        row = asm.mesh_matrix[asm.mesh_names.index(self.name)]
-        coefficients = [float(c) for c in row[[i, i + 1, i + 2, j, j + 1, j + 2]]]
+        coefficients = [float(c) for c in self.coefficients(asm)]
         err = asm.mesh_error[self.name]
         values, frequency, phase = self.stiffness.values, kin.mesh_frequency, asm.mesh_phase[self.name]
 

@@ -17,7 +17,9 @@ from fgmbs.elements.support import Support, SupportKind
 from fgmbs.model.schema import NONNEG, POSITIVE, Key
 from fgmbs.physics.force_laws import NumpyOps, SplineLaw, spline_support
 
-SLIP_MASS = 1.0  # [kg] of the point whose velocity carries a spline's slip: its "force" is SLIP_MASS p'
+# [kg] of the point whose velocity carries a spline's slip: a unit mass, so that its "force" is p' itself, and the
+# compiled law hands p' over without one more product in every evaluation
+SLIP_MASS = 1.0
 
 
 @dataclass(frozen=True)
@@ -113,8 +115,12 @@ def add_spline_support(mbs, pinion_node: int, law: SplineLaw, slip0, keep: list)
 
     def make(q, q_t):  # on (pinion a, b, phi, slip node a, b)
         def force(mbs, t, itemNumber, q_unsized, q_t_unsized):
-            fx, fy, dpx, dpy = spline_support(q[0], q[1], q_t[0], q_t[1], q_t[3], q_t[4], law, SymbolicOps)
-            return symbolic_vector([fx, fy, 0.0, dpx * SLIP_MASS, dpy * SLIP_MASS])
+            # the law's four outputs laid out on the element's coordinates, as vectors whose scalar factors are
+            # evaluated once (see spline_support)
+            def pack(fx, fy, dpx, dpy):
+                return symbolic_vector([fx, fy, 0.0, dpx, dpy])
+
+            return spline_support(q[0], q[1], q_t[0], q_t[1], q_t[3], q_t[4], law, SymbolicOps, pack)
 
         return force
 

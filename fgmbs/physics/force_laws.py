@@ -29,6 +29,11 @@ class NumpyOps:
     def const(x):
         return x
 
+    @staticmethod
+    def vector(*entries):
+        """A vector of numbers or equally shaped arrays (its first axis the entries)."""
+        return np.array(np.broadcast_arrays(*entries))
+
 
 def terms(parts: list):
     """Sum of a list of numbers or expressions (0.0 for none), without the leading 0 + of Python's
@@ -92,11 +97,12 @@ class SplineLaw(NamedTuple):
 NO_DIRECTION = 1e-15  # [m] regularises the unit vector of a vanishing displacement
 
 
-def spline_support(x, y, vx, vy, px, py, law: SplineLaw, ops=NumpyOps):
+def spline_support(x, y, vx, vy, px, py, law: SplineLaw, ops=NumpyOps, pack=None):
     """Support force on a floating pinion (Fx, Fy) [N] and the rate of its
     spline slip (px', py') [m/s], from the pinion's lateral displacement (x, y)
     [m], its velocity [m/s] and the slip (px, py) [m], the point about which
-    the spline shaft bends (where the spline last stuck).
+    the spline shaft bends (where the spline last stuck); returned as
+    pack(Fx, Fy, px', py'), by default ops.vector (its first axis the four).
 
     Dupont's elasto-plastic friction model (Dupont, Hayward, Armstrong,
     Altpeter, IEEE Trans. Autom. Control 47(5), 2002) in the plane, in series
@@ -117,10 +123,15 @@ def spline_support(x, y, vx, vy, px, py, law: SplineLaw, ops=NumpyOps):
     Damping: c_w on the bending rate v - p', c_m on the sliding rate p', c_w
     on R' against the stop. Without friction (tau_0 = 0) the pinion floats
     freely up to the stop."""
-    # Written so that each branch holds only what its state needs (ops.where evaluates one branch in the
-    # compiled backend, and a compiled expression is evaluated again at every reference): sticking off the
-    # stop, the common state, is k_w e + c_w v, without a square root. The same law as the closed form
-    # min(k_w |e|, tau_0 F_N) e/|e|, p' = [|e| >= S1] max(e.v, 0) e/|e|^2, since |e| >= S1 <=> k_w |e| >= tau_0 F_N.
+    # Written for the compiled backend, which evaluates one branch of ops.where and a compiled expression again at
+    # every reference: sticking and sliding, the force's elastic part and the slip rate are multiples of the bending
+    # e, -k_w e and 0 while the spline sticks, -tau_0 F_N e/|e| and max(e.v, 0) e/|e|^2 while it slides (so p' is
+    # the part of v that would bend the shaft further, as above); each multiple is one scalar times a vector of the
+    # four outputs, its test and its |e| evaluated once a call rather than once an output (51 -> 47 us a step of the
+    # reference machine). Sticking off the stop, the force is k_w e + c_w v without a square root. The same law as
+    # the closed form min(k_w |e|, tau_0 F_N) e/|e|, p' = [|e| >= S1] max(e.v, 0) e/|e|^2, since
+    # |e| >= S1 <=> k_w |e| >= tau_0 F_N.
+    pack = pack or ops.vector
     ex, ey = x - px, y - py
     bend2 = ex * ex + ey * ey + NO_DIRECTION * NO_DIRECTION
     sliding = bend2 >= law.stick_limit * law.stick_limit
@@ -128,21 +139,22 @@ def spline_support(x, y, vx, vy, px, py, law: SplineLaw, ops=NumpyOps):
     reach = law.clearance + law.stick_limit
     at_stop = r2 > reach * reach
     zero = ops.const(0.0)
+    elastic = ops.where(sliding, -law.friction / ops.sqrt(bend2), ops.const(-law.stiffness))  # [N/m] of e
+    slip = ops.where(sliding, ops.maximum(ex * vx + ey * vy, 0.0) / bend2, zero)  # p' per e [1/s]
 
-    def slip_rate(e):  # p' along one coordinate while sliding
-        return ops.maximum(ex * vx + ey * vy, 0.0) * e / bend2
-
-    def support(e, u, v, damping):  # spline force along one coordinate: e bending, u displacement, v velocity
-        stuck = -law.stiffness * e - damping * v
-        slid = -law.friction * e / ops.sqrt(bend2) - damping * v + (damping - law.friction_damping) * slip_rate(e)
+    def stop(u, v, damping):  # the stop's force along one coordinate: u displacement, v velocity
         r = ops.sqrt(r2)
         beyond = r - reach
         engaged = ops.minimum(beyond / law.stop_width, 1.0)
-        stop = law.stiffness * smooth_ramp(beyond, law.stop_width, ops) * u / r + damping * engaged * v
-        return ops.where(sliding, slid, stuck) - ops.where(at_stop, stop, zero)
+        return ops.where(
+            at_stop, law.stiffness * smooth_ramp(beyond, law.stop_width, ops) * u / r + damping * engaged * v, zero
+        )
 
-    fx = support(ex, x, vx, law.damping_x)
-    fy = support(ey, y, vy, law.damping_y)
-    dpx = ops.where(sliding, slip_rate(ex), zero)
-    dpy = ops.where(sliding, slip_rate(ey), zero)
-    return fx, fy, dpx, dpy
+    # damping: c_w on the bending rate v - p', c_m on the sliding rate p'
+    cx, cy, cm = law.damping_x, law.damping_y, law.friction_damping
+    return (
+        elastic * pack(ex, ey, zero, zero)
+        + slip * pack((cx - cm) * ex, (cy - cm) * ey, ex, ey)
+        - pack(cx * vx, cy * vy, zero, zero)
+        - pack(stop(x, vx, cx), stop(y, vy, cy), zero, zero)
+    )

@@ -80,7 +80,7 @@ def test_sliding_spline_holds_the_friction_limit_and_slips_with_the_outward_velo
         # Prandtl's flow rule: the slip takes the velocity's component along the bending, the rest bends
         np.testing.assert_allclose([dpx, dpy], 0.02 * n, rtol=1e-9)
     # moving back inward it sticks at once and unloads elastically
-    assert spline(*(law.stick_limit * n), *(-0.02 * n))[2:] == (0.0, 0.0)
+    assert tuple(spline(*(law.stick_limit * n), *(-0.02 * n))[2:]) == (0.0, 0.0)
 
 
 def test_spline_beyond_its_floating_range_bends_again_on_the_excess():
@@ -114,9 +114,9 @@ def test_symbolic_spline_law_equals_numpy_law():
         (60e-6, 0, 0.1, 0, 59e-6, 0),
     ):
         expected = spline(*state)
-        got = spline(*(esym.Real(v) for v in state), ops=SymbolicOps)
+        got = spline(*(esym.Real(v) for v in state), ops=SymbolicOps).Evaluate()
         for g, e in zip(got, expected):
-            assert float(g.Evaluate()) == pytest.approx(e, rel=1e-12, abs=1e-12)
+            assert g == pytest.approx(e, rel=1e-12, abs=1e-12)
 
 
 def test_rectangular_curve_has_the_requested_mean_and_range():
