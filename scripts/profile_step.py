@@ -12,13 +12,14 @@ each and what the part costs:
 - the floor of this design: every law trivial, every element kept; and
   Exudyn's own step: every user function removed (the meshes and splines left
   as inert elements, the bearings built-in linear connectors);
-- what twice the speed of the reference step would need, against three floors
+- what twice the speed of the reference step would need, against four floors
   that keep only what no law of a gear mesh can do without: every connector
   Exudyn's built-in linear one (the meshes at their mean stiffness, the
-  splines sticking); and the meshes' compiled laws with every other connector
+  splines sticking); the meshes' compiled laws with every other connector
   built-in linear, with and without the meshes' contact test (a law without
   it has no backlash: the smallest mesh law that still reads its error lines
-  and its stiffness curve).
+  and its stiffness curve); and the least this design allows, the mesh laws
+  with a one-term compiled law for every spline and bearing.
 The variants are not physical models: they show cost, not motion."""
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from pathlib import Path
 import exudyn as exu
 import numpy as np
 
-from fgmbs.builder import build, sized_force_function
+from fgmbs.builder import attach, build, sized_force_function
 from fgmbs.elements.mesh import Mesh
 from fgmbs.model import load_model
 from fgmbs.physics.assembly import assemble
@@ -100,6 +101,18 @@ def linear_supports(model, keep: list) -> None:
         mbs.SetObjectParameter(i, "dampingMatrix", damping)
     for i in found["bearing"]:
         mbs.SetObjectParameter(i, "springForceUserFunction", 0)
+
+
+def one_term_supports(model, keep: list) -> None:
+    """Splines and bearings with a one-term symbolic law each: the least a compiled support law costs (the design
+    has the friction spline and the bearing clearance as user-defined connectors)."""
+    trivial(model, ["spline"], keep)
+
+    def law(mbs, t, itemIndex, u, v, stiffness, damping, offset):
+        return 1e6 * u
+
+    for i in elements(model.mbs)["bearing"]:
+        attach(model.mbs, exu.ObjectIndex(i), law, "ObjectConnectorCoordinateSpringDamper", keep)
 
 
 def linear_meshes(model, keep: list) -> None:
@@ -192,6 +205,7 @@ def main() -> None:
     bare = run(variant=lambda m, k: removed(m, ["mesh", "spline", "bearing"], k), monitor=False)
     linear = run(variant=lambda m, k: (linear_meshes(m, k), linear_supports(m, k)))
     meshes = run(variant=linear_supports)
+    least = run(variant=one_term_supports)
     untested = run(variant=lambda m, k: (untested_meshes(m, k), linear_supports(m, k)))
     counts = {kind: len(items) for kind, items in elements(build_once(t).mbs).items()}
     print(f"model {t.name}: {counts} user-function elements; {args.duration} s per variant, best of {args.repeat}")
@@ -208,6 +222,7 @@ def main() -> None:
     for label, cost in (
         ("every connector built-in linear (Exudyn's floor)", linear),
         ("the mesh laws, all else built-in linear", meshes),
+        ("the mesh laws, support laws one term (least design)", least),
         ("the mesh laws without contact test, all else linear", untested),
     ):
         print(
