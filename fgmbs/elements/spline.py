@@ -17,9 +17,7 @@ from fgmbs.elements.support import Support, SupportKind
 from fgmbs.model.schema import NONNEG, POSITIVE, Key
 from fgmbs.physics.force_laws import NumpyOps, SplineLaw, spline_support
 
-# [kg] of the point whose velocity carries a spline's slip: a unit mass, so that its "force" is p' itself, and the
-# compiled law hands p' over without one more product in every evaluation
-SLIP_MASS = 1.0
+SLIP_MASS = 1.0  # [kg] of the point whose velocity carries a spline's slip: its "force" is SLIP_MASS p'
 
 
 @dataclass(frozen=True)
@@ -118,7 +116,7 @@ def add_spline_support(mbs, pinion_node: int, law: SplineLaw, slip0, keep: list)
             # the law's four outputs laid out on the element's coordinates, as vectors whose scalar factors are
             # evaluated once (see spline_support)
             def pack(fx, fy, dpx, dpy):
-                return symbolic_vector([fx, fy, 0.0, dpx, dpy])
+                return symbolic_vector([fx, fy, 0.0, dpx * SLIP_MASS, dpy * SLIP_MASS])
 
             return spline_support(q[0], q[1], q_t[0], q_t[1], q_t[3], q_t[4], law, SymbolicOps, pack)
 
