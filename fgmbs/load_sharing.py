@@ -14,11 +14,13 @@ below the plain 8-turn mean's 2.3e-3). Its stated error is the
 cluster-robust (sandwich) standard error of that intercept over blocks of a
 quarter period (Liang & Zeger 1986; batch means of the residual), times
 Student's 90 % quantile: the half-width of a 90 % interval. scripts/error_bars.py
-measures it on long runs: it covers >= 90 % of windows of 2 and 16 periods in
-every case, not of 4-8 where a line slower than the window resolves (1/17 per
-O10 turn) shifts the mean (PROVEN_PERIODS), and it overstates
-the machine's error 3-16x: right for noise, its 1/sqrt(T) is slower than the
-1/T of a quasi-periodic residual's leakage."""
+measures it on long runs: it covers >= 90 % of windows of 2 periods and of
+the hunting period (modal.hunting_period: 17 O10 turns on the reference
+machine) in every case, not of 4-8 where a line slower than the window (1/17
+cycle a turn, the tooth counts' hunting line) shifts the mean unseen: no
+estimate from inside a window can see it (LoadSharing.proven_from). It
+overstates the machine's error 3-16x: right for noise, its 1/sqrt(T) is
+slower than the 1/T of a quasi-periodic residual's leakage."""
 
 from __future__ import annotations
 
@@ -89,6 +91,9 @@ class LoadSharing:
     omega_pair: dict[str, str]  # group -> the pair whose mean is its Omega (Omega's stated error is that pair's)
     omega_global_pair: dict[str, str]  # the same for omega_global
     planet_factor: dict[str, PlanetFactor]  # group of planet meshes -> its K_gamma
+    # whole periods from which the stated errors cover: the hunting period (modal.hunting_period), at least 2;
+    # None for a model without one
+    proven_from: int | None
 
     def standard_errors(self) -> dict[str, float]:
         """Stated 90 % error (`spread`) of every reported coefficient: each pair's mean in its
@@ -124,6 +129,7 @@ class LoadSharing:
             "period_s": self.window.period,
             "excitation": self.window.label,
             "periods": self.window.periods,
+            "proven_from_periods": self.proven_from,
         }
         return out
 
@@ -225,7 +231,9 @@ def load_sharing(results: Results, asm: Assembly, window: Window | None = None) 
             factor[g.name] = PlanetFactor(
                 float(means.max() / means.mean()), float((forces.max(axis=0) / forces.mean(axis=0)).max())
             )
-    return LoadSharing(window, pairs, omega, omega_global, series, omega_pair, omega_global_pair, factor)
+    hunting = modal.hunting_period(asm)
+    proven = None if hunting is None else max(modal.MIN_PERIODS, hunting)
+    return LoadSharing(window, pairs, omega, omega_global, series, omega_pair, omega_global_pair, factor, proven)
 
 
 def line_candidates(asm: Assembly, window: Window) -> list[float]:
@@ -252,11 +260,6 @@ BINS_PER_PERIOD = 64  # the regression runs on bin means (the mean of a bin's sa
 ERROR_BLOCK = 0.25  # [periods] blocks whose weighted residual sums the sandwich error takes as independent
 COVERAGE = 0.9  # the stated error is the half-width of an interval of this coverage
 ESTIMATOR = "harmonic-regression mean, 90 % sandwich error over quarter periods"
-# fewest periods at which a stated error counts as met: scripts/error_bars.py measured the stated error to cover
-# the long-run value in >= 90 % of windows of every long run at 16 periods (and at 2, where it is wide), not at 4
-# and 8: there a line of 1/17 cycle per O10 turn (the idlers' 72/17 turns per O10 turn), slower than the window
-# resolves, shifts the mean unseen in three study cases (support x0.05, support clearance II 50, eccentricity II 50)
-PROVEN_PERIODS = 16
 
 
 class HarmonicRegression:

@@ -10,7 +10,7 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
-from fgmbs.load_sharing import ESTIMATOR, PROVEN_PERIODS, LoadSharing, load_sharing
+from fgmbs.load_sharing import ESTIMATOR, LoadSharing, load_sharing
 from fgmbs.model.transmission import RunError, Transmission
 from fgmbs.physics.assembly import Assembly
 from fgmbs.results import Results
@@ -102,9 +102,11 @@ def average_to_tolerance(
     half the periods the scatter so far predicts (`periods_for`), at least one:
     a scatter estimated from few periods is biased high, and halving the
     distance stops within a period of the count the scatter implies instead
-    of overshooting it. Below PROVEN_PERIODS it goes straight there: the
-    stated error of fewer periods is not measured to cover and is too wide
-    to predict from (on the baseline 0.03 at 2 turns, 0.002 at 16). From
+    of overshooting it. Below the hunting period (LoadSharing.proven_from,
+    17 O10 turns on the reference machine) it goes straight there: a
+    shorter window's stated error does not see the lines slower than it
+    (modal.hunting_period) and is too wide to predict from (on the baseline
+    0.03 at 2 turns, 0.002 at 17). From
     there a tolerance below the floor that `max_duration` can reach at that
     rate, even from an error FLOOR_MARGIN times too high, stops at once and
     says the floor."""
@@ -116,11 +118,12 @@ def average_to_tolerance(
         errors = ls.standard_errors()
         worst = max(errors, key=errors.get)
         n = ls.window.periods
-        if (errors[worst] < tolerance and n >= PROVEN_PERIODS) or n >= most:
-            met = bool(errors[worst] < tolerance and n >= PROVEN_PERIODS)
+        proven = ls.proven_from or most + 1  # a model without a hunting period never proves its errors
+        if (errors[worst] < tolerance and n >= proven) or n >= most:
+            met = bool(errors[worst] < tolerance and n >= proven)
             return Precision(tolerance, errors[worst], worst, met, n, max_duration), results, ls
-        if n < PROVEN_PERIODS:
-            sim.advance(p.transient + min(PROVEN_PERIODS, most) * p.period)
+        if n < proven:
+            sim.advance(p.transient + min(proven, most) * p.period)
             continue
         floor = errors[worst] * np.sqrt(n / most)
         if floor > FLOOR_MARGIN * tolerance:  # not looped on until max_duration

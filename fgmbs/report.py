@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fgmbs.load_sharing import PROVEN_PERIODS, LoadSharing, dimensionless_time_scale, omega_standard_errors
+from fgmbs.load_sharing import LoadSharing, dimensionless_time_scale, omega_standard_errors
 from fgmbs.physics.assembly import Assembly
 from fgmbs.postprocess import axial_forces
 from fgmbs.results import Results
@@ -242,12 +242,15 @@ def table(data: dict, paper: dict) -> str:
         else:
             met = "reached" if precision["met"] else f"NOT reached within {precision['max_duration']:.4g} s"
             lines.append(f"\nerror (90 %) ≤ {tolerance:g} {met}: {reached}")
-    if 2 < per["periods"] < PROVEN_PERIODS:
+    proven = per.get("proven_from_periods", 16)  # summaries before the hunting period: measured from 16
+    if proven is None or 2 < per["periods"] < proven:
         # measured by scripts/error_bars.py on 13 long runs (docs/guide/running.md#error-bars): not silent
         lines.append(
-            f"\n± is a 90 % interval, measured to cover from {PROVEN_PERIODS} periods on (and at 2); over "
-            f"{per['periods']} a line slower than the window can shift the mean unseen: in 3 of 13 long runs it "
-            "covered only 29–58 % of 4- and 8-period windows"
+            "\n± is a 90 % interval, not measured to cover: this model has no hunting period (modal.hunting_period)"
+            if proven is None
+            else f"\n± is a 90 % interval, measured to cover from the hunting period of {proven} periods on (and "
+            f"at 2); over {per['periods']} a line slower than the window can shift the mean unseen: in 3 of 13 "
+            "long runs it covered only 29–58 % of 4- and 8-period windows"
         )
     lines.append(
         f"\naveraged over {w[0]:.4f}–{w[1]:.4f} s: {per['periods']} × {per['period_s']:.4f} s "

@@ -1,5 +1,6 @@
 """Are the stated errors true? Long reference runs of the baseline and study
-cases, cut into windows of N = 2, 4, 8, 16 periods at up to 48 whole-period
+cases, cut into windows of N = 2, 4, 8, 16 and 17 periods (17: the reference
+machine's hunting period, modal.hunting_period) at up to 48 whole-period
 starts: for every pair coefficient, coverage of the long-run value and
 (stated error / actual rms error) of the rule before issue 21 (plain mean,
 s/sqrt(n) of the per-period means) and of fgmbs.load_sharing's
@@ -22,6 +23,7 @@ import numpy as np
 
 from fgmbs.load_sharing import Window, load_sharing
 from fgmbs.modelfile import load_model
+from fgmbs.physics import modal
 from fgmbs.physics.assembly import assemble
 from fgmbs.results import Results
 from fgmbs.solve import RunLengthWarning, plan, simulate
@@ -50,7 +52,7 @@ CASES = {
     "backlash I 50": ("fgdpsts.toml", {"backlash_stage1_um": 50.0}, 64),
     "connecting shafts 0.5e6": ("fgdpsts.toml", {"connecting_shaft_torsion_Nm_per_rad": 0.5e6}, 64),
 }
-WINDOWS = (2, 4, 8, 16)
+WINDOWS = (2, 4, 8, 16, 17)
 
 
 def _model(name: str):
@@ -129,7 +131,14 @@ def analyse(name: str, cache: Path, starts: int) -> dict:
             rule: _score(np.abs(error), np.array(stated))
             for rule, error, stated in (("old", old_error, old_stated), ("new", new_error, new_stated))
         }
-    return {"case": name, "period": f"{p.period:.4g} s ({p.period_label})", "periods": total, "rows": rows}
+    hunting = modal.hunting_period(asm)
+    return {
+        "case": name,
+        "period": f"{p.period:.4g} s ({p.period_label})",
+        "periods": total,
+        "hunting": hunting,
+        "rows": rows,
+    }
 
 
 EXACT = 1e-9  # rms error below which a pair's windows all give the long-run value (a periodic response)
@@ -155,8 +164,9 @@ def table(analyses: list[dict]) -> str:
     stated error / rms error over the pairs, and the largest rms error of the plain and the new mean."""
     header = " / ".join(str(n) for n in WINDOWS)
     lines = [
-        f"| case | least coverage, new (old), N = {header} | stated / rms, new | largest rms error, plain → new |",
-        "|---|---|---|---|",
+        f"| case | hunting period | least coverage, new (old), N = {header} | stated / rms, new | "
+        + "largest rms error, plain → new |",
+        "|---|---|---|---|---|",
     ]
 
     def ratio(r):
@@ -168,7 +178,7 @@ def table(analyses: list[dict]) -> str:
         coverage = " / ".join(f"{r[n]['new']['coverage']:.0%} ({r[n]['old']['coverage']:.0%})" for n in WINDOWS)
         ratios = " / ".join(ratio(r[n]["new"]) for n in WINDOWS)
         errors = " / ".join(f"{r[n]['old']['rms']:.1e} → {r[n]['new']['rms']:.1e}" for n in WINDOWS)
-        lines.append(f"| {a['case']} | {coverage} | {ratios} | {errors} |")
+        lines.append(f"| {a['case']} | {a['hunting']} | {coverage} | {ratios} | {errors} |")
     return "\n".join(lines)
 
 

@@ -4,7 +4,9 @@ transient) and the slowest periodic excitation (averaging window)."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
@@ -17,6 +19,11 @@ TRANSIENT_DECAY = 100.0  # the start-up transient is over when the slowest mode 
 TRANSIENT_BOUNDS = (0.05, 0.5)  # [s]
 MIN_MESH_CYCLES = 20  # an average over fewer cycles of the slowest mesh still carries its stiffness ripple
 MIN_PERIODS = 2  # a standard error needs at least two period means
+# highest combination order (sum of |multiples| of the excitation frequencies) of a line the hunting period must
+# repeat: the slowest strong line of the baseline's 64-turn spectrum, 1/17 cycle per O10 turn (4.2e-3 of the mean
+# force in the eccentricity II 50 um study case, 5e-4 at the baseline), is 4 idler - 2 pinion + 1 O10 turns: order 7
+HUNTING_ORDER = 7
+HUNTING_LIMIT = 10_000  # [periods] beyond it a model has no hunting period worth simulating (ratios not rational)
 
 
 @dataclass(frozen=True)
@@ -99,6 +106,41 @@ def whole_periods(asm: Assembly, span: float) -> tuple[float, str, int] | None:
         if n >= 1:
             return period, label, n
     return None
+
+
+def hunting_period(asm: Assembly) -> int | None:
+    """Whole periods (of the slowest excitation) after which every line
+    slower than one cycle a period, of combination order up to HUNTING_ORDER
+    of the excitation frequencies, repeats: the least common multiple of
+    their denominators, the tooth counts' hunting period. A mean over whole
+    periods averages out every faster line to 1/(pi f N) of its amplitude,
+    not a slower one: a window shorter than the hunting period can be off by
+    a slow line's full amplitude, and nothing inside it shows by how much
+    (its error goes like the line's cosine at the window's centre, the
+    window's own drift like its sine). 1 when no such line exists; None when
+    the frequencies are not ratios of small integers or the period exceeds
+    HUNTING_LIMIT."""
+    periods = excitation_periods(asm)
+    slowest = periods[0][0]
+    exact = [slowest / p for p, _ in periods]
+    rates = {Fraction(x).limit_denominator(HUNTING_LIMIT) for x in exact}
+    if any(min(abs(float(r) - x) for r in rates) > 1e-9 * x for x in exact):
+        return None
+    common = math.lcm(*(r.denominator for r in rates))
+    # every line is an integer over `common`: reachable sums with their least order, built one rate at a time
+    reach = {0: 0}
+    for r in rates:
+        n = r.numerator * (common // r.denominator)
+        grown = dict(reach)
+        for value, order in reach.items():
+            for a in range(1, HUNTING_ORDER - order + 1):
+                for v in (value + a * n, value - a * n):
+                    if grown.get(v, HUNTING_ORDER + 1) > order + a:
+                        grown[v] = order + a
+        reach = grown
+    slow = [abs(v) for v in reach if 0 < abs(v) < common]
+    hunting = math.lcm(1, *(common // math.gcd(v, common) for v in slow))
+    return hunting if hunting <= HUNTING_LIMIT else None
 
 
 @dataclass(frozen=True)

@@ -220,7 +220,7 @@ def run_studies(names: list[str], model: str | Path, out: str | Path, **options)
         if options.get("tolerance")
         else f"turns of the slowest excitation averaged per case: {options.get('turns', 2)} (in the reference "
         "machine O10's: at 2 turns stage-II means err by about ±0.0025 rms but state 0.02-0.04, and the stated "
-        f"errors are measured to cover from 16 turns on, see README Error bars; {ERROR_BARS})"
+        f"errors are measured to cover from the hunting period on, 17 turns, see the docs' Error bars; {ERROR_BARS})"
     )
     header = (
         f"Grid: {options.get('grid', 'paper')}; {averaging}. This run: {wall / 60:.1f} min wall for {cpu / 60:.1f} "

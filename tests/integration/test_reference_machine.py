@@ -45,7 +45,7 @@ def baseline():
 
     transmission = load_model(
         MODELS / "fgdpsts.toml", {"solver.averaging_turns": 2}
-    )  # 2 of the file's 8 turns: quicker
+    )  # 2 of the file's 17 turns: quicker
     asm = assemble(transmission)
     r = simulate(transmission, progress=False)
     return transmission, asm, r, load_sharing(r, asm)

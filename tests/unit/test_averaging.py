@@ -3,7 +3,6 @@ the floor of the averaging window, and the stopping rule of --tolerance on a
 stream of white noise whose stated error is known."""
 
 import re
-import warnings
 from dataclasses import replace
 from pathlib import Path
 from types import SimpleNamespace
@@ -11,7 +10,6 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from fgmbs.load_sharing import PROVEN_PERIODS
 from fgmbs.modelfile import load_model
 from fgmbs.physics.assembly import assemble
 from fgmbs.pipeline import average_to_tolerance, periods_for
@@ -19,6 +17,14 @@ from fgmbs.results import Results
 from fgmbs.solve import RunLengthWarning, plan, run_record
 
 MODELS = Path(__file__).parents[2] / "models"
+# the spur pair with a hunting tooth: 20 and 41 teeth, both gears eccentric; every pinion tooth meets every gear
+# tooth once in lcm(20, 41) = 820 mesh cycles = 20 turns of the gear, the slowest excitation
+HUNTING_PAIR = {
+    "gear.gear.teeth": 41,
+    "gear.gear.centre_mm": [91.5, 0.0, 0.0],  # r1 + r2 = 30 + 61.5 mm
+    "gear.pinion.eccentricity_um": 5.0,
+    "gear.gear.eccentricity_um": 5.0,
+}
 
 
 class NoiseStream:
@@ -121,25 +127,29 @@ def test_cli_tolerance_reports_the_standard_error_reached(tmp_path, capsys):
 
     from fgmbs.cli import main
 
-    # an undamped spur pair with a pinion eccentricity: the per-turn means scatter (the free vibration of the
-    # start never decays), so 1e-6 is out of reach within 100 turns: the run goes to PROVEN_PERIODS (16 turns)
-    # and stops there with the floor instead of running on to 100; within 12 turns it never gets that far
-    args = ["run", str(MODELS / "spur_pair.toml"), "--set", "gear.pinion.eccentricity_um=5", "--quiet"]
-    args += ["--out", str(tmp_path / "r"), "--json", str(tmp_path / "s.json")]
-    assert main([*args, "--tolerance", "1e-6", "--max-duration", "0.2"]) == 0
-    precision = json.loads((tmp_path / "s.json").read_text())["precision"]
-    assert not precision["met"] and precision["periods"] == 16 and precision["floor"] > 2e-6
+    # the hunting pair: its stated error is below 0.05 from the first 2 gear turns on, but a window shorter than
+    # the hunting period (20 turns) does not see the line of 1/20 cycle a turn (41/20 pinion turns - 2 gear
+    # turns), so the tolerance is met only at 20, not before
+    args = ["run", str(MODELS / "spur_pair.toml"), "--quiet", "--out", str(tmp_path / "r")]
+    args += ["--json", str(tmp_path / "s.json")] + [f"--set={k}={v}" for k, v in HUNTING_PAIR.items()]
+    assert main([*args, "--tolerance", "0.05"]) == 0
+    data = json.loads((tmp_path / "s.json").read_text())
+    precision = data["precision"]
+    assert precision["met"] and precision["standard_error"] < 0.05 and precision["periods"] == 20
+    assert data["dlsc"]["window_period"]["proven_from_periods"] == 20
     assert precision["estimator"] == "harmonic-regression mean, 90 % sandwich error over quarter periods"
+    capsys.readouterr()
+    # 1e-6 is out of reach within 0.5 s (122 turns): the run goes to the hunting period, then stops with the floor
+    assert main([*args, "--tolerance", "1e-6", "--max-duration", "0.5"]) == 0
+    precision = json.loads((tmp_path / "s.json").read_text())["precision"]
+    assert not precision["met"] and precision["periods"] == 20 and precision["floor"] > 2e-6
     out = capsys.readouterr().out
-    assert f"error ≤ 1e-06 is out of reach within --max-duration 0.2 s: about {precision['floor']:.2g} at best" in out
-    assert main([*args, "--tolerance", "1e-6", "--max-duration", "0.024"]) == 0
+    assert f"error ≤ 1e-06 is out of reach within --max-duration 0.5 s: about {precision['floor']:.2g} at best" in out
+    # within 12 turns it never gets to the hunting period: not met, whatever its error
+    assert main([*args, "--tolerance", "0.05", "--max-duration", "0.0492"]) == 0
     precision = json.loads((tmp_path / "s.json").read_text())["precision"]
     assert not precision["met"] and precision["periods"] == 12 and precision["floor"] is None
-    assert "error (90 %) ≤ 1e-06 NOT reached within 0.024 s" in capsys.readouterr().out
-    assert main([*args, "--tolerance", "0.05"]) == 0
-    precision = json.loads((tmp_path / "s.json").read_text())["precision"]
-    # below 0.05 from the first 2 turns on, but met only from PROVEN_PERIODS on: the periods its coverage is measured at
-    assert precision["met"] and precision["standard_error"] < 0.05 and precision["periods"] == PROVEN_PERIODS == 16
+    assert "error (90 %) ≤ 0.05 NOT reached within 0.0492 s" in capsys.readouterr().out
 
 
 def test_a_max_duration_shorter_than_the_planned_run_is_one_sentence(capsys):
@@ -209,18 +219,17 @@ def test_the_tolerance_sentence_tells_the_error_reached_from_the_tolerance():
     )
 
 
-@pytest.mark.parametrize("duration, caveat", [(8e-4, True), (2e-3, False)])
-def test_a_window_shorter_than_the_proven_periods_says_its_error_is_not_proven(duration, caveat):
-    # scripts/error_bars.py measured the stated 90 % error to cover in every long run at 2 and 16 periods, not at 4
-    # and 8 (a line slower than the window): the table says so for 3-15 periods (8 mesh cycles of the spur pair),
-    # not for 20
+@pytest.mark.parametrize("turns, caveat", [(8, True), (20, False), (2, False)])
+def test_a_window_shorter_than_the_hunting_period_says_its_error_is_not_proven(turns, caveat):
+    # scripts/error_bars.py measured the stated 90 % error to cover in every long run at 2 periods and from the
+    # hunting period on, not at 4 and 8 (a line slower than the window): the table says so for 3 periods up to
+    # the hunting period, here 8 of the hunting pair's 20 gear turns
     from fgmbs.pipeline import simulate_and_share
     from fgmbs.report import summary, table
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RunLengthWarning)  # 8 mesh cycles hold no whole turn of the gear
-        done = simulate_and_share(load_model(MODELS / "spur_pair.toml"), duration=duration, progress=False)
+    transmission = load_model(MODELS / "spur_pair.toml", HUNTING_PAIR)
+    done = simulate_and_share(transmission, duration=turns * 0.0041, progress=False)
     data = summary(done.results, done.load_sharing, done.assembly)
-    assert data["dlsc"]["window_period"]["periods"] == (8 if caveat else 20)
-    sentence = f"measured to cover from {PROVEN_PERIODS} periods on (and at 2); over 8 a line slower"
+    assert data["dlsc"]["window_period"]["periods"] == turns
+    sentence = f"measured to cover from the hunting period of 20 periods on (and at 2); over {turns} a line slower"
     assert (sentence in table(data, {})) == caveat

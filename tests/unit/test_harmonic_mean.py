@@ -145,3 +145,40 @@ def test_the_bias_factor_needs_no_matrix_of_blocks_by_bins():
     assert fit.bias == pytest.approx(np.sqrt(np.sum(u**2 / fit.counts) / np.sum(sums**2 / fit.counts)), rel=1e-12)
     many = HarmonicRegression(np.arange(800_000) / 20, 40_000, [0.05, 0.025, 0.075])
     assert 1.0 < many.bias < 1.001  # three lines taken out of 800 000 samples barely shorten the residual
+
+
+def test_the_hunting_period_is_the_tooth_counts_one():
+    from fgmbs.physics import modal
+
+    # the reference machine per O10 turn: input pinion 1710/29 turns, pinions 9, idlers 216/51 = 72/17; its
+    # slowest low-order line is 4 idler - 2 pinion + 1 O10 = -1/17 cycle a turn (order 7), and every line below
+    # one cycle a turn of order <= 7 is a multiple of 1/17 (the input pinion's need order >= 8): 17 turns
+    assert modal.hunting_period(assemble(load_model(MODELS / "fgdpsts.toml"))) == 17
+    # a spur pair of 20 and 41 teeth, both eccentric: lcm(20, 41) / 41 = 20 gear turns (41/20 - 2 = 1/20, order 3)
+    pair = {"gear.gear.teeth": 41, "gear.gear.centre_mm": [91.5, 0.0, 0.0], "gear.pinion.eccentricity_um": 5.0}
+    assert (
+        modal.hunting_period(assemble(load_model(MODELS / "spur_pair.toml", pair))) == 1
+    )  # the gear's turn excites nothing
+    pair["gear.gear.eccentricity_um"] = 5.0
+    assert modal.hunting_period(assemble(load_model(MODELS / "spur_pair.toml", pair))) == 20
+    # 20 and 40 teeth: the gear's turn is two of the pinion's, every line repeats each period
+    both = {"gear.pinion.eccentricity_um": 5.0, "gear.gear.eccentricity_um": 5.0}
+    assert modal.hunting_period(assemble(load_model(MODELS / "spur_pair.toml", both))) == 1
+
+
+def test_a_line_slower_than_the_window_shifts_its_mean_unseen_and_whole_hunting_periods_average_it_out():
+    # the baseline's stage II in miniature: the quasi-periodic signal plus a line of 1/17 cycle a period (the
+    # hunting line, 0.004 as in the eccentricity II 50 um case, not among the lines the fit is given)
+    def signal(rng, periods):
+        phase = rng.uniform(0, 2 * np.pi, (WINDOWS, 1))
+        return sines(rng, periods) + 0.004 * np.cos(2 * np.pi * times(periods) / 17 + phase)
+
+    short, short_stated, _ = errors(signal, 1.0, 8, seed=3)
+    # over 8 periods the slow line shifts the mean by up to its amplitude times sinc(8/17) = 0.67 (rms 0.0019)
+    # and the window's stated error does not see it: it covers well under 90 % of the windows
+    assert rms(short) == pytest.approx(0.004 * np.sinc(8 / 17) / np.sqrt(2), rel=0.15)
+    assert np.mean(short <= short_stated) < 0.8
+    # over the hunting period the line is a whole cycle: the mean is exact up to the unknown fast lines' leakage
+    # (their 0.005 / (pi f 17) at most) and the stated error covers
+    whole, whole_stated, _ = errors(signal, 1.0, 17, seed=3)
+    assert rms(whole) < 2e-4 and np.mean(whole <= whole_stated) >= 0.9

@@ -17,7 +17,7 @@ pytestmark = pytest.mark.validation
 def simulate_baseline(overrides=None):
     from tests.conftest import MODELS
 
-    transmission = load_model(MODELS / "fgdpsts.toml", overrides)  # the file's 8 O10 turns after the transient
+    transmission = load_model(MODELS / "fgdpsts.toml", overrides)  # the file's 17 O10 turns (one hunting period) after the transient
     return transmission, load_sharing(simulate(transmission, progress=False), assemble(transmission))
 
 
@@ -29,7 +29,7 @@ def baseline():
 def test_stage_one_reproduces_the_paper(baseline):
     transmission, ls = baseline
     paper = transmission.paper_reference
-    # issue: within +-0.005; the stated 90 % error of the 8-turn mean is ~0.0003, so this is a real check
+    # issue: within +-0.005; the stated 90 % error of the 17-turn mean is ~0.0002, so this is a real check
     assert ls.omega["I"] == pytest.approx(paper["Omega_I"], abs=0.005)
     assert ls.pairs["12"].spread < 0.005
     for pair in ("12", "13"):  # paper: 1129.33 and 1046.0 N m
@@ -40,12 +40,12 @@ def test_stage_two_reaches_the_paper_where_the_phases_can(baseline):
     transmission, ls = baseline
     paper = transmission.paper_reference
     # The paper's per-pinion convention. Pinion O5's split is calibrated (O8's phase) and meets the paper's
-    # (measured 0.9474 +- 0.0028 against 0.948, the harmonic-regression mean and its 90 % error of issue 21).
-    # Pinion O4's cannot: no phase of O6 brought Omega610 below 0.934 over its scan ([calibration] reach), so it
-    # stays 0.020 short (measured 0.9342 +- 0.0022 against 0.914; the 64-turn mean is 0.9354 +- 0.0006, a
-    # shortfall of 0.0214; the plain 8-turn mean before issue 21 read 0.9322, 0.003 low by its quasi-periodic
-    # leakage), and Omega_II = Omega710 = 1.0658 against 1.086. Asserted: that shortfall, the long run's 0.0214
-    # plus the 8 turns' stated error, and no more. (All measured with
+    # (measured 0.9467 +- 0.0019 over the file's 17 turns, one hunting period, against 0.948). Pinion O4's cannot:
+    # no phase of O6 brought Omega610 below 0.934 over its scan ([calibration] reach), so it stays 0.021 short
+    # (measured 0.9353 +- 0.0017 against 0.914; the 64-turn mean is 0.9354 +- 0.0006, a shortfall of 0.0214; the
+    # plain 8-turn mean before issue 21 read 0.9322, 0.003 low by the hunting line's leakage), and
+    # Omega_II = Omega710 = 1.0647 against 1.086. Asserted: that shortfall, the long run's 0.0214 plus the 17
+    # turns' stated error, 0.0231, rounded up. (All measured with
     # the teeth's true form circle, issue 19, which stiffened stage II by 5-7 %, and the helical teeth's normal
     # section, ltca.VERSION 10, which softened it by 8-9 %; the phases were calibrated before both, when these were
     # 0.9474 +- 0.0064, 0.9297 and 1.0703, and with the form circle alone 0.9441, 0.9252 and 1.0748.)
