@@ -17,7 +17,9 @@ pytestmark = pytest.mark.validation
 def simulate_baseline(overrides=None):
     from tests.conftest import MODELS
 
-    transmission = load_model(MODELS / "fgdpsts.toml", overrides)  # the file's 17 O10 turns (one hunting period) after the transient
+    transmission = load_model(
+        MODELS / "fgdpsts.toml", overrides
+    )  # the file's 17 O10 turns (one hunting period) after the transient
     return transmission, load_sharing(simulate(transmission, progress=False), assemble(transmission))
 
 
