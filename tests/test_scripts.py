@@ -96,14 +96,16 @@ def test_mesh_script_regenerates_the_committed_meshes(tmp_path):
 
 
 def test_error_bars_runs_a_reference_and_tabulates_its_windows(tmp_path):
-    # the planetary stage on 40 mesh cycles: windows of 2-16 periods, the rule before issue 21 beside the new one
+    # the planetary stage on 40 mesh cycles: windows of 2-17 periods, the rule before issue 21 beside the new one
     script("error_bars.py", "simulate", "planetary", "--periods", "40", "--cache", str(tmp_path))
     out = script("error_bars.py", "analyse", "planetary", "--starts", "4", "--cache", str(tmp_path))
-    assert "| case | least coverage, new (old), N = 2 / 4 / 8 / 16 | stated / rms, new |" in out
+    assert "| case | hunting period | least coverage, new (old), N = 2 / 4 / 8 / 16 / 17 | stated / rms, new |" in out
     # a periodic response: every window's mean is the long run's to rounding, covered, with no ratio to state
     (row,) = [line for line in out.splitlines() if line.startswith("| planetary | ")]
-    assert row.split(" | ")[1:3] == [
-        "100% (100%) / 100% (100%) / 100% (100%) / 100% (100%)",
-        "exact / exact / exact / exact",
+    # and its hunting period is 1: every mesh cycle is the same (modal.hunting_period)
+    assert row.split(" | ")[1:4] == [
+        "1",
+        "100% (100%) / 100% (100%) / 100% (100%) / 100% (100%) / 100% (100%)",
+        "exact / exact / exact / exact / exact",
     ]
     assert json.loads((tmp_path / "table.json").read_text())[0]["periods"] == 40
