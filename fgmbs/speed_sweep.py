@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fgmbs.load_sharing import ESTIMATOR, omega_standard_errors
 from fgmbs.physics.iso6336 import reduced_mass, resonance_speed
 from fgmbs.units import RPM
 from fgmbs.viz.campbell import HEADROOM, Campbell, campbell, excitations
@@ -41,6 +42,8 @@ class SpeedResponse:
     # amplitude), so that K_v = 1 + amplitude / mean whatever the method
     force_amplitude_N: dict[str, np.ndarray]
     coefficients: dict[str, np.ndarray] = field(default_factory=dict)  # Omega_GROUP[_global] -> at each speed
+    # Omega_GROUP[_global] -> its stated 90 % error at each speed (fgmbs.load_sharing.ESTIMATOR)
+    coefficient_errors: dict[str, np.ndarray] = field(default_factory=dict)
     failed: dict[float, str] = field(default_factory=dict)  # speed [rpm] -> why its case failed
 
     @property
@@ -103,6 +106,8 @@ class SpeedSweep:
                 for n in r.mean_force_N
             },
             "coefficients": {k: _listed(v) for k, v in r.coefficients.items()},
+            "coefficient_errors": {k: _listed(v) for k, v in r.coefficient_errors.items()},
+            "estimator": ESTIMATOR if r.coefficients else None,
             "n_E1_rpm": {n: p.n_E1_rpm for n, p in self.pairs.items()},
             "n_E1_input_rpm": {n: p.input_rpm for n, p in self.pairs.items()},
             "resonances_rpm": self.all_resonances_rpm,
@@ -162,8 +167,9 @@ def time_domain(
     }
     keys = list(dict.fromkeys(k for r in ok for k in r["dlsc"] if k.startswith("Omega_")))
     coefficients = {k: column(lambda r, k=k: r["dlsc"].get(k, math.nan)) for k in keys}
+    errors = {k: column(lambda r, k=k: omega_standard_errors(r["dlsc"]).get(k, math.nan)) for k in keys}
     failed = {float(s): r["error"] for s, r in zip(speeds_rpm, rows) if r["status"] != "ok"}
-    return SpeedResponse("time", np.asarray(speeds_rpm, float), mean, amplitude, coefficients, failed)
+    return SpeedResponse("time", np.asarray(speeds_rpm, float), mean, amplitude, coefficients, errors, failed)
 
 
 def harmonic(transmission, speeds_rpm) -> tuple[SpeedResponse, dict[str, float]]:
@@ -285,8 +291,10 @@ def plot_speed_sweep(asm, sweep: SpeedSweep, path: str | Path) -> Path:
         fontsize=10,
     )
     for key, values in r.coefficients.items():
-        ax_omega.plot(r.speeds_rpm, values, ".-", lw=1.0, ms=3, label=key.replace("Omega_", "Ω_"))
-    ax_omega.set_ylabel("load-sharing coefficient [-]")
+        (line,) = ax_omega.plot(r.speeds_rpm, values, ".-", lw=1.0, ms=3, label=key.replace("Omega_", "Ω_"))
+        error = r.coefficient_errors[key]
+        ax_omega.fill_between(r.speeds_rpm, values - error, values + error, color=line.get_color(), alpha=0.2, lw=0)
+    ax_omega.set_ylabel("load-sharing coefficient [-]\n(band: stated 90 % error)")
     for ax in (ax_kv, ax_omega):
         ax.grid(alpha=0.3)
         if ax.get_legend_handles_labels()[0]:  # a model without load-sharing groups has no coefficient

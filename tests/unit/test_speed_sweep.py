@@ -7,11 +7,13 @@ import numpy as np
 import pytest
 
 from fgmbs.cli import main
+from fgmbs.load_sharing import ESTIMATOR
 from fgmbs.modelfile import load_model
 from fgmbs.modes import modes
 from fgmbs.physics.assembly import assemble
 from fgmbs.physics.iso6336 import reduced_mass, resonance_speed
 from fgmbs.speed_sweep import find_resonances, pair_resonances
+from tests.conftest import MODELS
 
 # A KISSsoft rating report (KISSsoft 03/2017, ISO 6336:2006 method B) of the third stage of the NREL 5 MW
 # gearbox, github.com/gfsReboucas/Drivetrain @NREL_5MW/stage_03.rtf: z = 24 / 95, m_n = 14 mm, beta = 10 deg,
@@ -135,3 +137,17 @@ def test_speeds_json_has_the_issues_keys(spur_pair_path, tmp_path):
     assert data["n_E1_rpm"]["12"] == pytest.approx(6144.3, abs=0.1)
     assert data["resonances_rpm"] == []
     assert (tmp_path / "out" / "speeds.png").stat().st_size > 10_000
+
+
+def test_a_time_sweep_states_each_coefficients_error(tmp_path):
+    # the planetary stage's coefficients at two speeds, each with its stated 90 % error and the estimator named:
+    # its response is periodic in the mesh cycle (hunting period 1), so every window's mean is the same and the
+    # error is rounding; and its planets share exactly, Omega = 1
+    path = tmp_path / "s.json"
+    argv = ["speeds", str(MODELS / "planetary.toml"), "--rpm", "900:1000", "--points", "2", "--method", "time"]
+    assert main([*argv, "--quiet", "--scheduler", "serial", "--out", str(tmp_path / "out"), "--json", str(path)]) == 0
+    data = json.loads(path.read_text())
+    assert data["estimator"] == ESTIMATOR and data["coefficients"]
+    for key, values in data["coefficients"].items():
+        assert values == pytest.approx([1.0, 1.0], abs=1e-9), key
+        assert all(0 <= e < 1e-9 for e in data["coefficient_errors"][key]), key
