@@ -85,7 +85,8 @@ def _add_precision_options(p: argparse.ArgumentParser) -> None:
         "--max-duration",
         type=MAX_DURATION,
         metavar="S",
-        help="longest simulated time with --tolerance [s] (default: ten planned averaging windows)",
+        help="longest simulated time with --tolerance [s] (default: ten planned averaging windows, at least two hunting "
+        "periods)",
     )
 
 

@@ -12,11 +12,16 @@ import numpy as np
 
 from fgmbs.load_sharing import ESTIMATOR, LoadSharing, load_sharing
 from fgmbs.model.transmission import RunError, Transmission
+from fgmbs.physics import modal
 from fgmbs.physics.assembly import Assembly
 from fgmbs.results import Results
 from fgmbs.solve import Simulation
 
-MAX_DURATION_FACTOR = 10  # without --max-duration a tolerance run averages at most this many planned windows
+# without --max-duration a tolerance run averages at most this many planned windows, and at least this many
+# hunting periods (modal.hunting_period: a study case whose excitation is stage I's face gears has one of 29 of
+# their turns, beyond ten windows of 2)
+MAX_DURATION_FACTOR = 10
+MAX_DURATION_HUNTING = 2
 # a tolerance counts as out of reach when even this many times the 1/sqrt(n) floor of max_duration is above it:
 # the stated error of a short window, a sandwich over few blocks, scatters about the line longer windows follow
 FLOOR_MARGIN = 2.0
@@ -58,7 +63,7 @@ def simulate_and_share(
     averaging continues, whole periods of the slowest excitation at a time,
     until every pair coefficient's stated error is below it or the run
     reaches `max_duration` [s] (default: MAX_DURATION_FACTOR planned windows
-    after the transient)."""
+    after the transient, at least MAX_DURATION_HUNTING hunting periods)."""
     if tolerance is not None and not (np.isfinite(tolerance) and tolerance > 0):
         raise RunError(f"{transmission.source}: --tolerance {tolerance!r}: expected a positive error, e.g. 0.01")
     sim = Simulation(transmission, duration, step, progress, customize=customize)
@@ -68,7 +73,9 @@ def simulate_and_share(
         precision, results = None, sim.results()
         ls = load_sharing(results, sim.asm)
     else:
-        limit = max_duration if max_duration is not None else p.transient + MAX_DURATION_FACTOR * p.periods * p.period
+        hunting = modal.hunting_period(sim.asm) or 0
+        most = max(MAX_DURATION_FACTOR * p.periods, MAX_DURATION_HUNTING * hunting)
+        limit = max_duration if max_duration is not None else p.transient + most * p.period
         if limit < p.duration - 1e-12:
             sim.close()
             raise RunError(

@@ -152,6 +152,21 @@ def test_cli_tolerance_reports_the_standard_error_reached(tmp_path, capsys):
     assert "error (90 %) ≤ 0.05 NOT reached within 0.0492 s" in capsys.readouterr().out
 
 
+def test_the_default_max_duration_holds_two_hunting_periods(tmp_path):
+    import json
+
+    from fgmbs.cli import main
+
+    # the hunting pair plans 2 gear turns, so ten planned windows (20 turns) would end at its first hunting period
+    # and leave a tolerance no room beyond it (a study case of stage I's errors alone: 29 face-gear turns against
+    # 20); the default takes two hunting periods, 40 turns of 4.1 ms
+    args = ["run", str(MODELS / "spur_pair.toml"), "--quiet", "--out", str(tmp_path / "r")]
+    args += ["--json", str(tmp_path / "s.json")] + [f"--set={k}={v}" for k, v in HUNTING_PAIR.items()]
+    assert main([*args, "--tolerance", "1e-9"]) == 0
+    precision = json.loads((tmp_path / "s.json").read_text())["precision"]
+    assert precision["max_duration"] == pytest.approx(40 * 0.0041, rel=1e-9) and not precision["met"]
+
+
 def test_a_max_duration_shorter_than_the_planned_run_is_one_sentence(capsys):
     from fgmbs.cli import main
 
