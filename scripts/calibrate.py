@@ -60,7 +60,12 @@ def fit_phase(phases: np.ndarray, values: np.ndarray, target: float, previous: f
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--turns", type=int, default=4, help="O10 turns averaged per scan run")
-    parser.add_argument("--check-turns", type=int, default=8, help="O10 turns averaged in the final check")
+    parser.add_argument(
+        "--check-turns",
+        type=int,
+        default=17,
+        help="O10 turns averaged in the final check (17: one hunting period, from which its stated error is proven)",
+    )
     parser.add_argument("--points", type=int, default=8, help="scan points per phase")
     parser.add_argument("--passes", type=int, default=2, help="sweeps over all steps (the steps interact)")
     parser.add_argument(
