@@ -10,7 +10,7 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
-from fgmbs.load_sharing import ESTIMATOR, LoadSharing, load_sharing
+from fgmbs.load_sharing import ESTIMATOR, LoadSharing, Window, load_sharing
 from fgmbs.model.transmission import RunError, Transmission
 from fgmbs.physics import modal
 from fgmbs.physics.assembly import Assembly
@@ -25,6 +25,10 @@ MAX_DURATION_HUNTING = 2
 # a tolerance counts as out of reach when even this many times the 1/sqrt(n) floor of max_duration is above it:
 # the stated error of a short window, a sandwich over few blocks, scatters about the line longer windows follow
 FLOOR_MARGIN = 2.0
+# a tolerance below it is first checked against what the step resolves (one more short run at half the step):
+# halving the step moves the reference machine's coefficients by 2e-5 (tests/integration/test_spline_sticking.py),
+# so from 1e-4 up the step cannot be what limits a tolerance, and no run pays for the check
+STEP_CHECK = 1e-4
 
 
 @dataclass(frozen=True)
@@ -38,6 +42,9 @@ class Precision:
     periods: int  # whole periods averaged
     max_duration: float  # [s] the limit the run was allowed
     floor: float | None = None  # out of reach: the least error max_duration can give, where the run stopped at once
+    # below what the step resolves: how far halving the step moves a coefficient (step_resolution), where the run
+    # stopped at once
+    step_floor: float | None = None
     estimator: str = ESTIMATOR
 
 
@@ -82,11 +89,36 @@ def simulate_and_share(
                 f"{transmission.source}: --max-duration {limit:.4g} s is shorter than the planned run of {p.duration:.4g} s; "
                 "give a longer one"
             )
-        precision, results, ls = average_to_tolerance(sim, tolerance, limit)
+        resolution = step_resolution(sim, customize) if tolerance < STEP_CHECK else 0.0
+        if resolution > tolerance:  # no averaging gets below the step's own error
+            results = sim.results()
+            ls = load_sharing(results, sim.asm)
+            errors = ls.standard_errors()
+            worst = max(errors, key=errors.get)
+            precision = Precision(
+                tolerance, errors[worst], worst, False, ls.window.periods, limit, step_floor=resolution
+            )
+        else:
+            precision, results, ls = average_to_tolerance(sim, tolerance, limit)
         results.info = replace(results.info, precision=asdict(precision))
     sim.close()
     results.series.update({f"dlsc.{name}": series for name, series in ls.series.items()})
     return Run(transmission, sim.asm, results, ls, precision)
+
+
+def step_resolution(sim: Simulation, customize: Callable | None = None) -> float:
+    """How far halving the step moves the pair coefficients (the largest move, in its group's convention or
+    globally): `sim`'s run and one at half its step from the same static start, both averaged over the
+    transient's first whole period. The window's own error is the same in both, so the difference is the
+    step's: RK4's error falls like h^4, and the move is 15/16 of the error at the step."""
+    p = sim.plan
+    window = Window(p.transient, p.transient + p.period, p.period, p.period_label, 1)
+    coarse = load_sharing(sim.results(), sim.asm, window).pairs
+    half = Simulation(sim.transmission, window.end, p.step / 2, progress=False, customize=customize)
+    half.advance(window.end)
+    fine = load_sharing(half.results(), half.asm, window).pairs
+    half.close()
+    return max(max(abs(fine[n].mean - c.mean), abs(fine[n].mean_global - c.mean_global)) for n, c in coarse.items())
 
 
 def periods_for(standard_error: float, periods: int, tolerance: float) -> int:

@@ -234,7 +234,13 @@ def table(data: dict, paper: dict) -> str:
             f"largest {fmt_against(precision['standard_error'], tolerance)} (Ω{precision['worst']}) after "
             f"{precision['periods']} periods"
         )
-        if precision.get("floor"):  # summaries before issue 21 have none
+        if precision.get("step_floor"):  # summaries before the step check have none
+            lines.append(
+                f"\nerror ≤ {tolerance:g} is below what the step of {data['step_s']:.3g} s resolves: halving it moves a "
+                f"coefficient by {precision['step_floor']:.2g}; ask for at least that or give a finer --step "
+                f"({reached})"
+            )
+        elif precision.get("floor"):  # summaries before issue 21 have none
             lines.append(
                 f"\nerror ≤ {tolerance:g} is out of reach within --max-duration {precision['max_duration']:.4g} s: "
                 f"about {precision['floor']:.2g} at best ({reached}); ask for that or give a longer --max-duration"

@@ -236,3 +236,27 @@ def test_cli_recording_logs_no_rerun_warning(spur_pair_path, tmp_path):
     assert "WARN" not in done.stderr and "time_panel" not in done.stderr, done.stderr  # the blueprint is whole
     config = json.loads((tmp_path / "home" / ".config" / "rerun" / "analytics.json").read_text())
     assert config["analytics_enabled"] is False
+
+
+def test_a_tolerance_finer_than_the_step_resolves_stops_at_once_and_says_so(tmp_path, capsys):
+    from tests.conftest import MODELS
+
+    # 1e-6 is finer than the step resolves: halving it moves the coefficients by 2e-5 in the steady state
+    # (tests/integration/test_spline_sticking.py) and more over the first turn after a short start, so the run
+    # stops at its planned 2 turns with that move as its floor instead of averaging on towards 1e-6
+    json_path = tmp_path / "s.json"
+    args = [
+        "run",
+        str(MODELS / "fgdpsts.toml"),
+        "--set",
+        "solver.averaging_turns=1",
+        "--set",
+        "solver.transient_s=0.05",
+    ]
+    args += ["--tolerance", "1e-6", "--quiet", "--out", str(tmp_path / "r"), "--json", str(json_path)]
+    assert main(args) == 0
+    precision = json.loads(json_path.read_text())["precision"]
+    assert not precision["met"] and precision["periods"] == 2 and precision["floor"] is None
+    assert 2e-5 < precision["step_floor"] < 1e-3
+    out = capsys.readouterr().out
+    assert "error ≤ 1e-06 is below what the step of 1.18e-05 s resolves: halving it moves a coefficient by" in out
