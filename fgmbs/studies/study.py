@@ -216,7 +216,8 @@ def run_studies(names: list[str], model: str | Path, out: str | Path, **options)
     cpu = sum(p["wall_s"] for p in parts)
     averaging = (
         f"each case averaged until every coefficient's stated error is below {options['tolerance']:g}, from "
-        f"{options.get('turns', 2)} turns of the slowest excitation on (whole turns; {ERROR_BARS})"
+        f"{options.get('turns', 2)} turns of the slowest excitation on, met only from the case's hunting period on "
+        f"(whole turns; {ERROR_BARS})"
         if options.get("tolerance")
         else f"turns of the slowest excitation averaged per case: {options.get('turns', 2)} (in the reference "
         "machine O10's: at 2 turns stage-II means err by about ±0.0025 rms but state 0.02-0.04, and the stated "
