@@ -5,6 +5,7 @@ the harmonic-regression means, fgmbs.load_sharing) are below a tolerance."""
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 
@@ -15,7 +16,7 @@ from fgmbs.model.transmission import RunError, Transmission
 from fgmbs.physics import modal
 from fgmbs.physics.assembly import Assembly
 from fgmbs.results import Results
-from fgmbs.solve import Simulation
+from fgmbs.solve import RunLengthWarning, Simulation
 
 # without --max-duration a tolerance run averages at most this many planned windows, and at least this many
 # hunting periods (modal.hunting_period: a study case whose excitation is stage I's face gears has one of 29 of
@@ -114,7 +115,9 @@ def step_resolution(sim: Simulation, customize: Callable | None = None) -> float
     p = sim.plan
     window = Window(p.transient, p.transient + p.period, p.period, p.period_label, 1)
     coarse = load_sharing(sim.results(), sim.asm, window).pairs
-    half = Simulation(sim.transmission, window.end, p.step / 2, progress=False, customize=customize)
+    with warnings.catch_warnings():  # its one period is all it is for: the plan's floor is the main run's concern
+        warnings.simplefilter("ignore", RunLengthWarning)
+        half = Simulation(sim.transmission, window.end, p.step / 2, progress=False, customize=customize)
     half.advance(window.end)
     fine = load_sharing(half.results(), half.asm, window).pairs
     half.close()

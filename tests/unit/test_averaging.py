@@ -139,12 +139,19 @@ def test_cli_tolerance_reports_the_standard_error_reached(tmp_path, capsys):
     assert data["dlsc"]["window_period"]["proven_from_periods"] == 20
     assert precision["estimator"] == "harmonic-regression mean, 90 % sandwich error over quarter periods"
     capsys.readouterr()
-    # 1e-6 is out of reach within 0.5 s (122 turns): the run goes to the hunting period, then stops with the floor
+    # 1e-4 is out of reach within 0.5 s (122 turns): the run goes to the hunting period, then stops with the floor
+    assert main([*args, "--tolerance", "1e-4", "--max-duration", "0.5"]) == 0
+    precision = json.loads((tmp_path / "s.json").read_text())["precision"]
+    assert not precision["met"] and precision["periods"] == 20 and precision["floor"] > 2e-4
+    out = capsys.readouterr().out
+    assert f"error ≤ 0.0001 is out of reach within --max-duration 0.5 s: about {precision['floor']:.2g} at best" in out
+    # 1e-6 is finer than the step resolves (halving it moves the coefficient by more): it stops at its planned 2
+    # turns and says so, before any averaging, and the half-step run's own single period warns of nothing
     assert main([*args, "--tolerance", "1e-6", "--max-duration", "0.5"]) == 0
     precision = json.loads((tmp_path / "s.json").read_text())["precision"]
-    assert not precision["met"] and precision["periods"] == 20 and precision["floor"] > 2e-6
-    out = capsys.readouterr().out
-    assert f"error ≤ 1e-06 is out of reach within --max-duration 0.5 s: about {precision['floor']:.2g} at best" in out
+    assert not precision["met"] and precision["periods"] == 2 and precision["step_floor"] > 1e-6
+    out, err = capsys.readouterr()
+    assert "error ≤ 1e-06 is below what the step of 5e-06 s resolves" in out and "warning" not in err
     # within 12 turns it never gets to the hunting period: not met, whatever its error
     assert main([*args, "--tolerance", "0.05", "--max-duration", "0.0492"]) == 0
     precision = json.loads((tmp_path / "s.json").read_text())["precision"]
