@@ -48,7 +48,9 @@ class RunRecord:
 
     @classmethod
     def from_json(cls, text: str, path: Path) -> RunRecord:
-        """The record a results file keeps; one from an fgmbs that recorded less is refused in one sentence."""
+        """The record a results file keeps; one from an fgmbs that recorded less is refused in one sentence,
+        and what another fgmbs recorded beyond these fields is left out (a record is about the run, not needed
+        to read its series: the long runs of scripts/error_bars.py had kept a `reference_periods`)."""
         data = json.loads(text)
         missing = [f.name for f in fields(cls) if f.name not in data and f.default is MISSING]
         if missing:
@@ -56,6 +58,8 @@ class RunRecord:
                 f"{path}: the results file comes from an older fgmbs whose run record lacks {', '.join(missing)}; "
                 "simulate the model again (fgmbs run MODEL --out FOLDER) to write it anew"
             )
+        known = {f.name for f in fields(cls)}
+        data = {k: v for k, v in data.items() if k in known}
         return cls(**{**data, "warnings": tuple(data["warnings"]), "dof_names": tuple(data["dof_names"])})
 
 

@@ -75,6 +75,9 @@ def test_a_results_file_of_an_older_fgmbs_loads_or_is_refused_in_one_sentence(sp
     # a file written before the typed record (the same 19 keys, no precision without --tolerance) loads as it was
     older = Results.load(_with_record(path, {k: v for k, v in record.items() if k != "precision"}, tmp_path / "a.npz"))
     assert older.info == spur_run.results.info and older.info.precision is None
+    # one that recorded more (a key this fgmbs does not know) loads, without it: it crashed with a TypeError
+    other = Results.load(_with_record(path, {**record, "reference_periods": 64}, tmp_path / "c.npz"))
+    assert other.info == spur_run.results.info
     # one from before the run-length floor (issue 11) lacks what the summary reads: refused, naming file and fix
     lacking = {k: v for k, v in record.items() if not k.startswith("averaging_floor") and k != "warnings"}
     oldest = _with_record(path, lacking, tmp_path / "b.npz")
