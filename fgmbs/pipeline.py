@@ -91,16 +91,7 @@ def simulate_and_share(
                 "give a longer one"
             )
         resolution = step_resolution(sim, customize) if tolerance < STEP_CHECK else 0.0
-        if resolution > tolerance:  # no averaging gets below the step's own error
-            results = sim.results()
-            ls = load_sharing(results, sim.asm)
-            errors = ls.standard_errors()
-            worst = max(errors, key=errors.get)
-            precision = Precision(
-                tolerance, errors[worst], worst, False, ls.window.periods, limit, step_floor=resolution
-            )
-        else:
-            precision, results, ls = average_to_tolerance(sim, tolerance, limit)
+        precision, results, ls = average_to_tolerance(sim, tolerance, limit, resolution)
         results.info = replace(results.info, precision=asdict(precision))
     sim.close()
     results.series.update({f"dlsc.{name}": series for name, series in ls.series.items()})
@@ -136,7 +127,7 @@ def periods_for(standard_error: float, periods: int, tolerance: float) -> int:
 
 
 def average_to_tolerance(
-    sim: Simulation, tolerance: float, max_duration: float
+    sim: Simulation, tolerance: float, max_duration: float, step_floor: float = 0.0
 ) -> tuple[Precision, Results, LoadSharing]:
     """Continue `sim` by whole periods until every pair's stated error is
     below `tolerance` or `max_duration` [s] is reached; how far it got, and
@@ -151,7 +142,9 @@ def average_to_tolerance(
     0.03 at 2 turns, 0.002 at 17). From
     there a tolerance below the floor that `max_duration` can reach at that
     rate, even from an error FLOOR_MARGIN times too high, stops at once and
-    says the floor."""
+    says the floor; so does a tolerance below `step_floor`, what the step
+    resolves (step_resolution): no averaging gets below the step's own
+    error."""
     p = sim.plan
     most = int(np.floor((max_duration - p.transient) / p.period + 1e-9))
     while True:
@@ -160,6 +153,12 @@ def average_to_tolerance(
         errors = ls.standard_errors()
         worst = max(errors, key=errors.get)
         n = ls.window.periods
+        if step_floor > tolerance:
+            return (
+                Precision(tolerance, errors[worst], worst, False, n, max_duration, step_floor=step_floor),
+                results,
+                ls,
+            )
         proven = ls.proven_from or most + 1  # a model without a hunting period never proves its errors
         if (errors[worst] < tolerance and n >= proven) or n >= most:
             met = bool(errors[worst] < tolerance and n >= proven)
